@@ -1,0 +1,50 @@
+//! # mr-model — the MR damper as an embedded-grade library
+//!
+//! The current-frequency-amplitude dependent viscoelastic-plastic (VEP) model of the type-C
+//! magnetorheological damper of the thesis (eqs 4.11–4.15), its closed-form inverse (eqs 4.16–4.20,
+//! with the fixes of `SPEC.md` §2) and the semi-active test every MR control law needs.
+//!
+//! ```text
+//! f  = k (x − y) + f0 = c ẏ + fc tanh(α ẏ) + f0
+//! c  = (ci2 i² + ci1 i) · cv0 / (1 + cv1 vm) + c0
+//! fc = d1 i + d0
+//! α  = α0 / (1 + α1 vm)
+//! vm = sqrt(max(ẋ² − ẍ x, 0))
+//! ```
+//!
+//! Design: configuration apart from state. [`VepParams`] (shared by every damper of a vehicle) is
+//! validated once; each damper owns a small `Copy` [`DamperState`]. All functions are pure
+//! `(params, &mut state, inputs) -> outputs`, generic over the float type (`f64` for simulation,
+//! `f32` for a Cortex-M4F), never allocate and never panic: bad inputs come back as error values.
+//!
+//! Units are SI throughout: m, m/s, m/s², N, A, s.
+#![cfg_attr(not(any(feature = "std", test)), no_std)]
+
+mod coefficients;
+mod forward;
+mod inverse;
+mod params;
+mod semi_active;
+mod sinusoid;
+mod velocity_amplitude;
+
+pub use coefficients::Coefficients;
+pub use forward::{DamperInput, DamperOutput, DamperState, StepError, step};
+pub use inverse::{
+    CurrentCommand, ForceRange, InternalState, QuadraticInCurrent, Saturation, current_for_force,
+    internal_state_from_force,
+};
+pub use params::{ParamError, VepParams};
+pub use semi_active::{is_dissipative, passive_off_force};
+pub use sinusoid::{LoopSample, LoopSummary, SinusoidTest, SinusoidTestError};
+pub use velocity_amplitude::velocity_amplitude;
+
+/// The float types the model runs on: `f64` (simulation) and `f32` (embedded).
+pub trait Real: num_traits::Float + core::fmt::Debug + Default + Send + Sync + 'static {}
+impl<T: num_traits::Float + core::fmt::Debug + Default + Send + Sync + 'static> Real for T {}
+
+/// Converts an `f64` constant to `T` (exact for `f64`, rounded for `f32`; never fails for either).
+#[inline(always)]
+pub fn real<T: Real>(value: f64) -> T {
+    T::from(value).unwrap_or_else(T::nan)
+}

@@ -1,0 +1,188 @@
+//! Model parameters (thesis Table 4.2, read in SI as `SPEC.md` §1 documents).
+
+use crate::{Real, real};
+
+/// Parameters of the current-frequency-amplitude dependent VEP model (thesis Table 4.2, in SI).
+///
+/// The thesis prints no units; the reading adopted here (kN→N, mm→m where the thesis value is in
+/// those units) is the only one that gives force growing with current, a few kN at 2 A and
+/// distinct pre-/post-yield regions. `Default` is that reading for the CRH3 type-C damper.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct VepParams<T> {
+    /// Pre-yield (Maxwell spring) stiffness `k`, N/m.
+    pub stiffness: T,
+    /// Passive-off post-yield viscous damping `c0`, N·s/m.
+    pub damping_passive: T,
+    /// Linear current coefficient of the viscous damping `ci1`, N·s/(m·A).
+    pub damping_current_linear: T,
+    /// Quadratic current coefficient of the viscous damping `ci2`, N·s/(m·A²).
+    pub damping_current_quadratic: T,
+    /// Velocity-amplitude factor numerator `cv0`, dimensionless.
+    pub damping_amplitude_gain: T,
+    /// Velocity-amplitude factor decay `cv1`, s/m.
+    pub damping_amplitude_decay: T,
+    /// Yield force at 0 A `d0`, N.
+    pub yield_force_passive: T,
+    /// Yield force per ampere `d1`, N/A.
+    pub yield_force_per_current: T,
+    /// Pre-yield hysteresis slope at zero velocity amplitude `α0`, s/m.
+    pub slope: T,
+    /// Pre-yield slope decay with velocity amplitude `α1`, s/m.
+    pub slope_decay: T,
+    /// Force offset `f0` (accumulator pre-load), N.
+    pub force_offset: T,
+    /// Largest coil current `i_max`, A (the smallest is 0 A).
+    pub current_max: T,
+}
+
+impl<T: Real> Default for VepParams<T> {
+    fn default() -> Self {
+        Self {
+            stiffness: real(1.260e6),
+            damping_passive: real(1023.0),
+            damping_current_linear: real(1279.0),
+            damping_current_quadratic: real(7285.0),
+            damping_amplitude_gain: real(0.977),
+            damping_amplitude_decay: real(0.4),
+            yield_force_passive: real(221.0),
+            yield_force_per_current: real(751.1),
+            slope: real(940.0),
+            slope_decay: real(5.296),
+            force_offset: real(-258.9),
+            current_max: real(2.0),
+        }
+    }
+}
+
+/// A parameter that fails validation: which field, its value and what is wrong with it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamError {
+    /// The field name as spelled in [`VepParams`] (and in TOML/JSON configs).
+    pub field: &'static str,
+    /// The offending value (as `f64`).
+    pub value: f64,
+    /// What the value must be.
+    pub requirement: &'static str,
+}
+
+impl core::fmt::Display for ParamError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "damper parameter `{}` = {} must be {}", self.field, self.value, self.requirement)
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for ParamError {}
+
+impl<T: Real> VepParams<T> {
+    /// Checks every field: all finite; `k, c0, α0, i_max` strictly positive (the model's `ẏ`
+    /// equation has a unique root only for `c, fc, α > 0`); `ci1, ci2, cv0, cv1, d0, d1, α1` ≥ 0 so
+    /// that damping, yield force and slope stay positive for every current in `[0, i_max]` and
+    /// every velocity amplitude. `f0` may have either sign.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let positive: [(&'static str, T); 5] = [
+            ("stiffness", self.stiffness),
+            ("damping_passive", self.damping_passive),
+            ("yield_force_passive", self.yield_force_passive),
+            ("slope", self.slope),
+            ("current_max", self.current_max),
+        ];
+        let non_negative: [(&'static str, T); 6] = [
+            ("damping_current_linear", self.damping_current_linear),
+            ("damping_current_quadratic", self.damping_current_quadratic),
+            ("damping_amplitude_gain", self.damping_amplitude_gain),
+            ("damping_amplitude_decay", self.damping_amplitude_decay),
+            ("yield_force_per_current", self.yield_force_per_current),
+            ("slope_decay", self.slope_decay),
+        ];
+        let error = |field, value: T, requirement| ParamError {
+            field,
+            value: value.to_f64().unwrap_or(f64::NAN),
+            requirement,
+        };
+        for (field, value) in positive {
+            if !(value.is_finite() && value > T::zero()) {
+                return Err(error(field, value, "finite and > 0"));
+            }
+        }
+        for (field, value) in non_negative {
+            if !(value.is_finite() && value >= T::zero()) {
+                return Err(error(field, value, "finite and >= 0"));
+            }
+        }
+        if !self.force_offset.is_finite() {
+            return Err(error("force_offset", self.force_offset, "finite"));
+        }
+        Ok(())
+    }
+
+    /// Converts the parameter set to another float type (e.g. the `f64` defaults to `f32`).
+    pub fn cast<U: Real>(&self) -> VepParams<U> {
+        let c = |v: T| real::<U>(v.to_f64().unwrap_or(f64::NAN));
+        VepParams {
+            stiffness: c(self.stiffness),
+            damping_passive: c(self.damping_passive),
+            damping_current_linear: c(self.damping_current_linear),
+            damping_current_quadratic: c(self.damping_current_quadratic),
+            damping_amplitude_gain: c(self.damping_amplitude_gain),
+            damping_amplitude_decay: c(self.damping_amplitude_decay),
+            yield_force_passive: c(self.yield_force_passive),
+            yield_force_per_current: c(self.yield_force_per_current),
+            slope: c(self.slope),
+            slope_decay: c(self.slope_decay),
+            force_offset: c(self.force_offset),
+            current_max: c(self.current_max),
+        }
+    }
+
+    /// Clamps a commanded current to `[0, i_max]`, A; NaN becomes 0 A (the passive-off state).
+    /// Returns the clamped current and whether it had to be changed.
+    #[inline]
+    pub fn clamp_current(&self, current: T) -> (T, bool) {
+        if current.is_nan() {
+            return (T::zero(), true);
+        }
+        let clamped = current.max(T::zero()).min(self.current_max);
+        (clamped, clamped != current)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_in_both_precisions() {
+        assert_eq!(VepParams::<f64>::default().validate(), Ok(()));
+        assert_eq!(VepParams::<f32>::default().validate(), Ok(()));
+    }
+
+    #[test]
+    fn validation_names_the_bad_field() {
+        let mut p = VepParams::<f64>::default();
+        p.stiffness = -1.0;
+        assert_eq!(p.validate().unwrap_err().field, "stiffness");
+        let mut p = VepParams::<f64>::default();
+        p.slope_decay = f64::NAN;
+        let err = p.validate().unwrap_err();
+        assert_eq!(err.field, "slope_decay");
+        assert!(err.value.is_nan());
+        let mut p = VepParams::<f64>::default();
+        p.current_max = 0.0;
+        assert_eq!(p.validate().unwrap_err().field, "current_max");
+        let mut p = VepParams::<f64>::default();
+        p.force_offset = f64::INFINITY;
+        assert_eq!(p.validate().unwrap_err().field, "force_offset");
+    }
+
+    #[test]
+    fn current_is_clamped_and_reported() {
+        let p = VepParams::<f64>::default();
+        assert_eq!(p.clamp_current(1.0), (1.0, false));
+        assert_eq!(p.clamp_current(-0.5), (0.0, true));
+        assert_eq!(p.clamp_current(3.0), (2.0, true));
+        assert_eq!(p.clamp_current(f64::NAN), (0.0, true));
+    }
+}

@@ -1,0 +1,49 @@
+//! The semi-active constraint shared by every MR control law (thesis eqs 5.12, 5.27).
+
+use crate::{QuadraticInCurrent, Real, VepParams};
+
+/// Whether a desired force `f` (N) is dissipative for relative velocity `v` (m/s): `f · v > 0`.
+///
+/// Sign convention (`SPEC.md` §3): `f` is positive when it resists a positive relative velocity
+/// (body minus bogie). A semi-active damper can only realise dissipative forces; a law's
+/// non-dissipative request is clipped to the passive-off state.
+#[inline]
+pub fn is_dissipative<T: Real>(force: T, relative_velocity: T) -> bool {
+    force * relative_velocity > T::zero()
+}
+
+/// The passive-off force `f_mr(i = 0)` (N) at internal velocity `ẏ` and velocity amplitude `vm`
+/// (m/s): `c0 ẏ + d0 tanh(α ẏ) + f0`, what a clipped law gets when it commands 0 A.
+#[inline]
+pub fn passive_off_force<T: Real>(
+    params: &VepParams<T>,
+    internal_velocity: T,
+    velocity_amplitude: T,
+) -> T {
+    QuadraticInCurrent::at(params, internal_velocity, velocity_amplitude).constant
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dissipative_iff_force_and_velocity_share_a_sign() {
+        assert!(is_dissipative(100.0, 0.1));
+        assert!(is_dissipative(-100.0, -0.1));
+        assert!(!is_dissipative(100.0, -0.1));
+        assert!(!is_dissipative(0.0, 0.1));
+        assert!(!is_dissipative(100.0, 0.0));
+    }
+
+    #[test]
+    fn passive_off_force_is_the_zero_current_force() {
+        let p = VepParams::<f64>::default();
+        let ydot = 0.07;
+        let alpha = p.slope / (1.0 + p.slope_decay * 0.1);
+        let expected = p.damping_passive * ydot
+            + p.yield_force_passive * (alpha * ydot).tanh()
+            + p.force_offset;
+        assert!((passive_off_force(&p, ydot, 0.1) - expected).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,146 @@
+//! Displacement-driven sinusoidal test, as on the damper rig: `x = A sin ωt` from rest, `vm = Aω`.
+//!
+//! The standard way to characterise a damper (thesis §4.3): hysteresis loops in the force–
+//! displacement and force–velocity planes, their peak forces and the energy dissipated per cycle.
+
+use crate::{DamperInput, DamperState, Real, StepError, VepParams, real, step};
+
+/// A sinusoidal displacement test at constant current.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SinusoidTest<T> {
+    /// Excitation frequency, Hz.
+    pub frequency: T,
+    /// Displacement amplitude `A`, m.
+    pub amplitude: T,
+    /// Coil current, A.
+    pub current: T,
+    /// Number of cycles simulated from rest; the last one is reported.
+    pub cycles: u32,
+    /// Integration step, s.
+    pub dt: T,
+}
+
+/// One sample of the reported (last) cycle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoopSample<T> {
+    /// Time since the start of the test, s.
+    pub time: T,
+    /// Displacement `x`, m.
+    pub displacement: T,
+    /// Velocity `ẋ`, m/s.
+    pub velocity: T,
+    /// Damper force, N.
+    pub force: T,
+}
+
+/// Peak forces and dissipated energy of the reported cycle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoopSummary<T> {
+    /// Largest force in the cycle, N.
+    pub force_max: T,
+    /// Smallest force in the cycle, N.
+    pub force_min: T,
+    /// Energy dissipated in the cycle `∮ f dx` (trapezoidal rule), J; positive for a damper.
+    pub dissipated_energy: T,
+}
+
+/// Why a sinusoid test was refused.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SinusoidTestError {
+    /// A field is non-finite or out of its range; names the field.
+    Invalid(&'static str),
+    /// The model refused a step (cannot happen for a valid test; kept for completeness).
+    Step(StepError),
+}
+
+impl core::fmt::Display for SinusoidTestError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Invalid(field) => write!(f, "sinusoid test `{field}` must be finite and > 0"),
+            Self::Step(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for SinusoidTestError {}
+
+impl<T: Real> SinusoidTest<T> {
+    /// Samples per cycle, `round(1 / (f dt))`; the step is used as given.
+    pub fn samples_per_cycle(&self) -> u32 {
+        let n = (T::one() / (self.frequency * self.dt)).round();
+        n.to_u32().unwrap_or(0)
+    }
+
+    /// Checks the test fields (frequency, amplitude, dt with ≥ 4 samples per cycle, cycles, current).
+    pub fn validate(&self) -> Result<(), SinusoidTestError> {
+        let positive = |v: T| v.is_finite() && v > T::zero();
+        if !positive(self.frequency) {
+            return Err(SinusoidTestError::Invalid("frequency"));
+        }
+        if !positive(self.amplitude) {
+            return Err(SinusoidTestError::Invalid("amplitude"));
+        }
+        if !positive(self.dt) || self.samples_per_cycle() < 4 {
+            return Err(SinusoidTestError::Invalid("dt"));
+        }
+        if self.cycles == 0 {
+            return Err(SinusoidTestError::Invalid("cycles"));
+        }
+        if !self.current.is_finite() {
+            return Err(SinusoidTestError::Invalid("current"));
+        }
+        Ok(())
+    }
+
+    /// Runs the test from rest (`y = 0`) and calls `on_sample` for every sample of the last cycle
+    /// (including its start, so the loop closes); returns the cycle's summary.
+    pub fn run(
+        &self,
+        params: &VepParams<T>,
+        mut on_sample: impl FnMut(LoopSample<T>),
+    ) -> Result<LoopSummary<T>, SinusoidTestError> {
+        self.validate()?;
+        let omega = real::<T>(core::f64::consts::TAU) * self.frequency;
+        let per_cycle = self.samples_per_cycle();
+        let total = per_cycle * self.cycles;
+        let last_cycle_start = total - per_cycle;
+        let velocity_amplitude = self.amplitude * omega;
+        let mut state = DamperState::default();
+        let mut summary = LoopSummary {
+            force_max: T::neg_infinity(),
+            force_min: T::infinity(),
+            dissipated_energy: T::zero(),
+        };
+        let mut previous: Option<LoopSample<T>> = None;
+        let half: T = real(0.5);
+        for n in 1..=total {
+            let time = T::from(n).unwrap_or_else(T::nan) * self.dt;
+            let (sin, cos) = (omega * time).sin_cos();
+            let input = DamperInput {
+                displacement: self.amplitude * sin,
+                current: self.current,
+                velocity_amplitude,
+            };
+            let output =
+                step(params, &mut state, input, self.dt).map_err(SinusoidTestError::Step)?;
+            let sample = LoopSample {
+                time,
+                displacement: input.displacement,
+                velocity: velocity_amplitude * cos,
+                force: output.force,
+            };
+            if n >= last_cycle_start {
+                if let Some(p) = previous {
+                    summary.dissipated_energy = summary.dissipated_energy
+                        + half * (sample.force + p.force) * (sample.displacement - p.displacement);
+                }
+                summary.force_max = summary.force_max.max(sample.force);
+                summary.force_min = summary.force_min.min(sample.force);
+                on_sample(sample);
+                previous = Some(sample);
+            }
+        }
+        Ok(summary)
+    }
+}

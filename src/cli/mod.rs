@@ -1,0 +1,63 @@
+//! Command-line interface: one module per subcommand; errors are printed as one line.
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+mod damper;
+
+/// Semi-active MR-damper suspensions for high-speed trains (after the CRH3 thesis).
+#[derive(Parser, Debug)]
+#[command(name = "mrtrain", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// MR damper model: hysteresis loops of the forward model.
+    #[command(subcommand)]
+    Damper(damper::DamperCommand),
+}
+
+/// A user-facing failure: printed as `error: …`, exit code 2 (bad input) or 1 (failed run).
+#[derive(Debug)]
+pub struct CliError {
+    message: String,
+    code: u8,
+}
+
+impl CliError {
+    /// Bad input from the user (flag value, config field, data file): exit code 2.
+    pub fn input(message: impl Into<String>) -> Self {
+        Self { message: message.into(), code: 2 }
+    }
+    /// A run that failed for another reason (I/O while writing results): exit code 1.
+    pub fn run(message: impl Into<String>) -> Self {
+        Self { message: message.into(), code: 1 }
+    }
+    /// An output error; a closed pipe (`mrtrain … | head`) ends the run quietly and successfully.
+    pub fn output(error: std::io::Error) -> Self {
+        if error.kind() == std::io::ErrorKind::BrokenPipe {
+            Self { message: String::new(), code: 0 }
+        } else {
+            Self::run(error.to_string())
+        }
+    }
+}
+
+/// Parses the command line, runs the subcommand and maps errors to exit codes.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Damper(command) => damper::run(command),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) if error.code == 0 => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {}", error.message);
+            ExitCode::from(error.code)
+        }
+    }
+}
