@@ -1,1 +1,62 @@
-fn main() {}
+//! Per-call cost of the damper model's hot paths: one forward step and one inverse, f64 and f32.
+//!
+//! The forward step is measured along a realistic trajectory (3 Hz, 4 mm sinusoid at 1 ms, warm
+//! Newton start as in the plant) so that the root solve does its usual number of iterations.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use mr_model::{DamperInput, DamperState, Real, VepParams, current_for_force, real, step};
+use std::hint::black_box;
+
+const SAMPLES: usize = 1000;
+
+fn trajectory<T: Real>() -> Vec<T> {
+    (0..SAMPLES)
+        .map(|n| real::<T>(0.004 * (std::f64::consts::TAU * 3.0 * n as f64 * 1e-3).sin()))
+        .collect()
+}
+
+fn forward<T: Real>(c: &mut Criterion, name: &str) {
+    let params = VepParams::<T>::default();
+    let xs = trajectory::<T>();
+    let vm: T = real(0.0754);
+    let current: T = real(1.2);
+    let dt: T = real(1e-3);
+    let mut state = DamperState::default();
+    let mut n = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            n = (n + 1) % SAMPLES;
+            let input = DamperInput { displacement: xs[n], current, velocity_amplitude: vm };
+            black_box(step(&params, &mut state, black_box(input), dt))
+        })
+    });
+}
+
+fn inverse<T: Real>(c: &mut Criterion, name: &str) {
+    let params = VepParams::<T>::default();
+    let requests: Vec<(T, T)> = (0..SAMPLES)
+        .map(|n| {
+            let phase = std::f64::consts::TAU * n as f64 / SAMPLES as f64;
+            (real(0.07 * phase.cos()), real(1800.0 * phase.sin()))
+        })
+        .collect();
+    let vm: T = real(0.0754);
+    let mut n = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            n = (n + 1) % SAMPLES;
+            let (ydot, force) = requests[n];
+            black_box(current_for_force(&params, black_box(ydot), vm, black_box(force)))
+        })
+    });
+}
+
+fn benches(c: &mut Criterion) {
+    forward::<f64>(c, "damper/forward_step_f64");
+    forward::<f32>(c, "damper/forward_step_f32");
+    inverse::<f64>(c, "damper/inverse_f64");
+    inverse::<f32>(c, "damper/inverse_f32");
+}
+
+criterion_group!(damper, benches);
+criterion_main!(damper);

@@ -19,8 +19,9 @@
 //!
 //! strictly increasing for `c, fc, α > 0`, whose unique root lies between 0 and
 //! `k (x₊ − ŷ) / (c + k β dt)`. It is solved by Newton's method safeguarded by that bracket
-//! (bisection whenever a Newton step would leave it), warm-started at the previous `ẏ`.
-//! The returned force `c ẏ + fc tanh(α ẏ) + f0` equals `k (x − y) + f0` at the end of the step.
+//! (bisection whenever a Newton step would leave it), started on the asymptote of its branch.
+//! The returned force `k (x − y) + f0` equals `c ẏ + fc tanh(α ẏ) + f0` at the end of the step
+//! (to the solver's rounding-level residual).
 
 use crate::{Coefficients, Real, VepParams, real};
 
@@ -126,20 +127,7 @@ pub fn step<T: Real>(
     let coefficients = Coefficients::at(params, current, input.velocity_amplitude.max(T::zero()));
 
     // Variable-step BDF2: y₊ = history + beta·dt·ẏ₊ (backward Euler without history).
-    let (history, beta) = if state.previous_step > T::zero() {
-        let one = T::one();
-        let two = one + one;
-        let ratio = dt / state.previous_step;
-        let denominator = one + two * ratio;
-        let a = (one + ratio) * (one + ratio) / denominator;
-        let b = ratio * ratio / denominator;
-        (
-            a * state.internal_displacement - b * state.previous_internal_displacement,
-            (one + ratio) / denominator,
-        )
-    } else {
-        (state.internal_displacement, T::one())
-    };
+    let (history, beta) = bdf2_history(state, dt);
 
     let spring_force = params.stiffness * (input.displacement - history);
     let internal_velocity = solve_internal_velocity(
@@ -147,7 +135,6 @@ pub fn step<T: Real>(
         coefficients.yield_force,
         coefficients.slope,
         spring_force,
-        state.internal_velocity,
     );
 
     state.previous_internal_displacement = state.internal_displacement;
@@ -156,31 +143,76 @@ pub fn step<T: Real>(
     state.previous_step = dt;
 
     Ok(DamperOutput {
-        force: coefficients.force(params, internal_velocity),
+        // k (x − y₊) + f0; equals c ẏ + fc tanh(α ẏ) + f0 to the solver's rounding-level residual.
+        force: spring_force - params.stiffness * beta * dt * internal_velocity
+            + params.force_offset,
         internal_velocity,
         current,
         current_clamped,
     })
 }
 
-/// Root of `g(v) = a v + F tanh(s v) − r` for `a, F, s > 0` (strictly increasing `g`), found by
-/// Newton's method inside the bracket `[min(0, r/a), max(0, r/a)]`, warm-started at `guess`.
+/// The BDF2 history term `ŷ` and weight `β` of `y₊ = ŷ + β dt ẏ₊` for step ratio `ω = dt / dt₋`:
+/// `ŷ = (1+ω)²/(1+2ω) y − ω²/(1+2ω) y₋`, `β = (1+ω)/(1+2ω)` (constant step: `4/3 y − 1/3 y₋`, `2/3`);
+/// backward Euler (`ŷ = y`, `β = 1`) on the first step.
 #[inline]
-fn solve_internal_velocity<T: Real>(a: T, yield_force: T, slope: T, r: T, guess: T) -> T {
+fn bdf2_history<T: Real>(state: &DamperState<T>, dt: T) -> (T, T) {
+    let (y, y_previous) = (state.internal_displacement, state.previous_internal_displacement);
+    if state.previous_step <= T::zero() {
+        return (y, T::one());
+    }
+    if dt == state.previous_step {
+        let third: T = real(1.0 / 3.0);
+        return (y + (y - y_previous) * third, real(2.0 / 3.0));
+    }
+    let one = T::one();
+    let ratio = dt / state.previous_step;
+    let denominator = one + (ratio + ratio);
+    let a = (one + ratio) * (one + ratio) / denominator;
+    let b = ratio * ratio / denominator;
+    (a * y - b * y_previous, (one + ratio) / denominator)
+}
+
+/// `tanh z` as `sign(z) (1 − 2 / (e^{2|z|} + 1))`: one `exp` instead of the library `tanh`
+/// (about twice as fast on hosts and on soft-`libm` targets); absolute error ≤ a few ε, which is
+/// what the force `fc tanh(α ẏ)` needs.
+#[inline(always)]
+fn fast_tanh<T: Real>(z: T) -> T {
+    let one = T::one();
+    let e = (z.abs() + z.abs()).exp();
+    (one - (one + one) / (e + one)).copysign(z)
+}
+
+/// Root of `g(v) = a v + F tanh(s v) − r` for `a, F, s > 0` (strictly increasing `g`), found by
+/// Newton's method inside the bracket `[min(0, r/a), max(0, r/a)]`.
+///
+/// The start is the asymptote of the branch the root lies on: `(r ∓ F)/a` when `|r| > F`
+/// (post-yield, `tanh ≈ ±1`, where `g` is nearly linear), else the linearisation at 0,
+/// `r / (a + F s)` (pre-yield). Newton converges quadratically, so the iteration stops once a
+/// step is below `√ε` relative (the next error would be ~ε) or the residual is at rounding level;
+/// any step that would leave the bracket is replaced by bisection, which guarantees convergence.
+#[inline]
+fn solve_internal_velocity<T: Real>(a: T, yield_force: T, slope: T, r: T) -> T {
     let zero = T::zero();
-    let linear_root = r / a;
     if r == zero {
         return zero;
     }
+    let linear_root = r / a;
     let (mut low, mut high) = if r > zero { (zero, linear_root) } else { (linear_root, zero) };
     let half: T = real(0.5);
-    let mut v = if guess > low && guess < high { guess } else { half * (low + high) };
+    let start = if r.abs() > yield_force {
+        (r - yield_force.copysign(r)) / a
+    } else {
+        r / (a + yield_force * slope)
+    };
+    let mut v = start.max(low).min(high);
     let epsilon = T::epsilon();
-    let scale = r.abs() + yield_force;
+    let step_tolerance = epsilon.sqrt();
+    let residual_tolerance = real::<T>(4.0) * epsilon * (r.abs() + yield_force);
     for _ in 0..80 {
-        let t = (slope * v).tanh();
+        let t = fast_tanh(slope * v);
         let g = a * v + yield_force * t - r;
-        if g.abs() <= real::<T>(4.0) * epsilon * scale {
+        if g.abs() <= residual_tolerance {
             return v;
         }
         if g > zero {
@@ -193,7 +225,7 @@ fn solve_internal_velocity<T: Real>(a: T, yield_force: T, slope: T, r: T, guess:
         if !(next > low && next < high) {
             next = half * (low + high);
         }
-        if (next - v).abs() <= epsilon * v.abs() {
+        if (next - v).abs() <= step_tolerance * v.abs() {
             return next;
         }
         v = next;
@@ -253,10 +285,10 @@ mod tests {
     #[test]
     fn root_solver_handles_the_bracket_edges() {
         // r = 0 → 0; huge r → close to the linear root; tiny a → the yield plateau.
-        assert_eq!(solve_internal_velocity(1.0, 100.0, 1000.0, 0.0, 0.3), 0.0);
-        let v: f64 = solve_internal_velocity(1.0e3, 200.0, 500.0, 1.0e6, 0.0);
+        assert_eq!(solve_internal_velocity(1.0, 100.0, 1000.0, 0.0), 0.0);
+        let v: f64 = solve_internal_velocity(1.0e3, 200.0, 500.0, 1.0e6);
         assert!((1.0e3 * v + 200.0 * (500.0 * v).tanh() - 1.0e6).abs() < 1e-6);
-        let v: f64 = solve_internal_velocity(1.0e-3, 200.0, 500.0, -100.0, 5.0);
+        let v: f64 = solve_internal_velocity(1.0e-3, 200.0, 500.0, -100.0);
         assert!((1.0e-3 * v + 200.0 * (500.0 * v).tanh() + 100.0).abs() < 1e-9);
     }
 }
