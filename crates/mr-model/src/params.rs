@@ -161,20 +161,19 @@ mod tests {
 
     #[test]
     fn validation_names_the_bad_field() {
-        let mut p = VepParams::<f64>::default();
-        p.stiffness = -1.0;
-        assert_eq!(p.validate().unwrap_err().field, "stiffness");
-        let mut p = VepParams::<f64>::default();
-        p.slope_decay = f64::NAN;
-        let err = p.validate().unwrap_err();
-        assert_eq!(err.field, "slope_decay");
-        assert!(err.value.is_nan());
-        let mut p = VepParams::<f64>::default();
-        p.current_max = 0.0;
-        assert_eq!(p.validate().unwrap_err().field, "current_max");
-        let mut p = VepParams::<f64>::default();
-        p.force_offset = f64::INFINITY;
-        assert_eq!(p.validate().unwrap_err().field, "force_offset");
+        let d = VepParams::<f64>::default();
+        let cases = [
+            (VepParams { stiffness: -1.0, ..d }, "stiffness"),
+            (VepParams { slope_decay: f64::NAN, ..d }, "slope_decay"),
+            (VepParams { current_max: 0.0, ..d }, "current_max"),
+            (VepParams { force_offset: f64::INFINITY, ..d }, "force_offset"),
+            (VepParams { damping_current_linear: -3.0, ..d }, "damping_current_linear"),
+        ];
+        for (params, field) in cases {
+            let error = params.validate().unwrap_err();
+            assert_eq!(error.field, field);
+            assert!(format!("{error}").contains(field));
+        }
     }
 
     #[test]

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# mrtrain's one test command (README, .ci/run). Installs what it needs, then: format, lints, all
+# Rust tests (unit, integration, property, doc, benches in test mode), the no-std/no-alloc probe
+# for the Cortex-M4F target, and the Python package built into a fresh venv with its pytest suite.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export CARGO_TERM_COLOR=never
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "toolchain components (rustfmt, clippy)"
+rustup component add rustfmt clippy >/dev/null 2>&1 || echo "rustup could not add components; using what is installed"
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "cargo clippy -D warnings"
+cargo clippy --workspace --all-targets --locked -- -D warnings
+
+step "cargo test (workspace, all targets, doc tests)"
+cargo test --workspace --all-targets --locked
+cargo test --workspace --doc --locked
+
+step "no-std probe: the embedded crates linked without std or an allocator"
+probe=crates/mr-model/no-std-probe/Cargo.toml
+if rustup target add thumbv7em-none-eabihf >/dev/null 2>&1; then
+    cargo build --release --manifest-path "$probe" --target thumbv7em-none-eabihf \
+        --target-dir target/no-std-probe
+    echo "no-std probe linked for thumbv7em-none-eabihf (Cortex-M4F)"
+else
+    echo "thumbv7em-none-eabihf not installable here; linking the probe for the host with panic=abort"
+    RUSTFLAGS="-C panic=abort -C link-arg=-nostartfiles" \
+        cargo build --release --manifest-path "$probe" --target-dir target/no-std-probe-host
+    echo "no-std probe linked for the host"
+fi
+
+if [ -x scripts/test-python.sh ]; then
+    step "Python package: wheel into a fresh venv, pytest"
+    scripts/test-python.sh
+fi
+
+step "all checks passed"
