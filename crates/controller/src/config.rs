@@ -1,0 +1,288 @@
+//! The controller configuration and its validation. Configuration is apart from state: one
+//! [`ControllerConfig`] serves all `N` dampers; each damper's memory lives in the controller.
+
+use mr_model::{ParamError, Real, VepParams};
+
+use crate::{
+    CurrentDynamicsConfig, DifferentiatorConfig, FailSafeConfig, LawConfig, SignalLimits,
+    StateSource,
+};
+
+/// How the controller senses the damper state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct SensingConfig<T> {
+    /// Source of the internal state `ẏ` for the inverse (default: the force sensor).
+    pub state_source: StateSource,
+    /// With the force sensor as source: let the model-based observer take over when the force
+    /// signal faults, instead of going to the safe current (default true).
+    pub observer_fallback: bool,
+    /// The differentiator for `v, ẍ` from the LVDT and `ẏ` from the force signal.
+    pub differentiator: DifferentiatorConfig<T>,
+    /// Hold of the velocity amplitude, s: `vm = max(vm_raw, vm_prev (1 − dt/τ))`, a peak hold
+    /// decaying with time constant `τ` that bridges the instants where `ẋ² − ẍx < 0` on random
+    /// motion; `None` (default) uses the raw estimate, as the thesis. A sinusoid's `vm = Aω` is
+    /// unchanged either way.
+    pub amplitude_hold: Option<T>,
+}
+
+impl<T: Real> Default for SensingConfig<T> {
+    fn default() -> Self {
+        Self {
+            state_source: StateSource::ForceSensor,
+            observer_fallback: true,
+            differentiator: DifferentiatorConfig::default(),
+            amplitude_hold: None,
+        }
+    }
+}
+
+/// Everything the controller needs; `Default` is clipped NSV on the thesis's type-C damper with
+/// force feedback, observer fallback, all checks on and no current dynamics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct ControllerConfig<T> {
+    /// The damper model (inverse, clipping, observer).
+    pub damper: VepParams<T>,
+    /// The control law and its gains.
+    pub law: LawConfig<T>,
+    /// Sensing and state estimation.
+    pub sensing: SensingConfig<T>,
+    /// Sensor checks and the safe state.
+    pub fail_safe: FailSafeConfig<T>,
+    /// Coil-current dynamics in the command path.
+    pub current_dynamics: CurrentDynamicsConfig<T>,
+}
+
+impl<T: Real> Default for ControllerConfig<T> {
+    fn default() -> Self {
+        Self {
+            damper: VepParams::default(),
+            law: LawConfig::default(),
+            sensing: SensingConfig::default(),
+            fail_safe: FailSafeConfig::default(),
+            current_dynamics: CurrentDynamicsConfig::default(),
+        }
+    }
+}
+
+/// An invalid configuration: which field, its value and what it must be.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ConfigError {
+    /// A damper parameter (`damper.<field>`).
+    Damper(ParamError),
+    /// Any other field, named by its path (e.g. `law.stiffness`).
+    Invalid {
+        /// The field path as in TOML/JSON configs.
+        field: &'static str,
+        /// The offending value (as `f64`).
+        value: f64,
+        /// What the value must be.
+        requirement: &'static str,
+    },
+}
+
+impl core::fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Damper(error) => write!(f, "damper: {error}"),
+            Self::Invalid { field, value, requirement } => {
+                write!(f, "controller config `{field}` = {value} must be {requirement}")
+            }
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for ConfigError {}
+
+fn invalid<T: Real>(field: &'static str, value: T, requirement: &'static str) -> ConfigError {
+    ConfigError::Invalid { field, value: value.to_f64().unwrap_or(f64::NAN), requirement }
+}
+
+fn check<T: Real>(
+    field: &'static str,
+    value: T,
+    ok: impl Fn(T) -> bool,
+    requirement: &'static str,
+) -> Result<(), ConfigError> {
+    if value.is_finite() && ok(value) { Ok(()) } else { Err(invalid(field, value, requirement)) }
+}
+
+fn non_negative<T: Real>(field: &'static str, value: T) -> Result<(), ConfigError> {
+    check(field, value, |v| v >= T::zero(), "finite and >= 0")
+}
+
+fn positive<T: Real>(field: &'static str, value: T) -> Result<(), ConfigError> {
+    check(field, value, |v| v > T::zero(), "finite and > 0")
+}
+
+fn current<T: Real>(field: &'static str, value: T, i_max: T) -> Result<(), ConfigError> {
+    check(field, value, |v| v >= T::zero() && v <= i_max, "within [0, damper.current_max]")
+}
+
+fn non_zero_count(field: &'static str, count: u16) -> Result<(), ConfigError> {
+    if count == 0 { Err(invalid(field, f64::from(count), ">= 1")) } else { Ok(()) }
+}
+
+impl<T: Real> LawConfig<T> {
+    /// Checks the gains: dampings and friction ≥ 0, stiffnesses ≤ 0 (negative stiffness),
+    /// currents within `[0, i_max]` (A).
+    pub fn validate(&self, current_max: T) -> Result<(), ConfigError> {
+        match self {
+            Self::PassiveOff => Ok(()),
+            Self::PassiveOn(g) => current("law.current", g.current, current_max),
+            Self::Viscous(g) => non_negative("law.damping", g.damping),
+            Self::Skyhook(g) => non_negative("law.damping", g.damping),
+            Self::Groundhook(g) => non_negative("law.damping", g.damping),
+            Self::OnOffSkyhook(g) | Self::Add(g) => {
+                current("law.on_current", g.on_current, current_max)
+            }
+            Self::Nsv(g) => {
+                check("law.stiffness", g.stiffness, |k| k <= T::zero(), "finite and <= 0")?;
+                non_negative("law.damping", g.damping)
+            }
+            Self::Nsf(g) => {
+                check("law.stiffness", g.stiffness, |k| k <= T::zero(), "finite and <= 0")?;
+                non_negative("law.friction", g.friction)
+            }
+        }
+    }
+}
+
+fn limits<T: Real>(
+    [min_field, max_field, rate_field]: [&'static str; 3],
+    limits: &SignalLimits<T>,
+) -> Result<(), ConfigError> {
+    check(min_field, limits.min, |_| true, "finite")?;
+    check(max_field, limits.max, |max| max >= limits.min, "finite and >= min")?;
+    if let Some(rate) = limits.max_rate {
+        // An infinite rate is a valid "no limit".
+        if rate.is_nan() || rate <= T::zero() {
+            return Err(invalid(rate_field, rate, "> 0"));
+        }
+    }
+    Ok(())
+}
+
+impl<T: Real> ControllerConfig<T> {
+    /// Checks every field and names the first bad one.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.damper.validate().map_err(ConfigError::Damper)?;
+        let i_max = self.damper.current_max;
+        self.law.validate(i_max)?;
+
+        let sensing = &self.sensing;
+        positive("sensing.differentiator.cutoff_hz", sensing.differentiator.cutoff_hz)?;
+        positive("sensing.differentiator.damping_ratio", sensing.differentiator.damping_ratio)?;
+        if let Some(hold) = sensing.amplitude_hold {
+            positive("sensing.amplitude_hold", hold)?;
+        }
+
+        let fs = &self.fail_safe;
+        current("fail_safe.safe_current", fs.safe_current, i_max)?;
+        non_zero_count("fail_safe.fault_ticks", fs.fault_ticks)?;
+        non_zero_count("fail_safe.recovery_ticks", fs.recovery_ticks)?;
+        positive("fail_safe.dt_min", fs.dt_min)?;
+        check("fail_safe.dt_max", fs.dt_max, |max| max >= fs.dt_min, "finite and >= dt_min")?;
+        let signals = [
+            (
+                [
+                    "fail_safe.displacement.min",
+                    "fail_safe.displacement.max",
+                    "fail_safe.displacement.max_rate",
+                ],
+                &fs.displacement,
+            ),
+            (["fail_safe.force.min", "fail_safe.force.max", "fail_safe.force.max_rate"], &fs.force),
+            (
+                [
+                    "fail_safe.body_velocity.min",
+                    "fail_safe.body_velocity.max",
+                    "fail_safe.body_velocity.max_rate",
+                ],
+                &fs.body_velocity,
+            ),
+            (
+                [
+                    "fail_safe.body_acceleration.min",
+                    "fail_safe.body_acceleration.max",
+                    "fail_safe.body_acceleration.max_rate",
+                ],
+                &fs.body_acceleration,
+            ),
+            (
+                [
+                    "fail_safe.bogie_velocity.min",
+                    "fail_safe.bogie_velocity.max",
+                    "fail_safe.bogie_velocity.max_rate",
+                ],
+                &fs.bogie_velocity,
+            ),
+        ];
+        for (fields, signal) in signals {
+            limits(fields, signal)?;
+        }
+
+        let dynamics = &self.current_dynamics;
+        if let Some(rate) = dynamics.slew_rate {
+            positive("current_dynamics.slew_rate", rate)?;
+        }
+        if let Some(tau) = dynamics.time_constant {
+            positive("current_dynamics.time_constant", tau)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{NsvGains, OnOffGains};
+
+    fn field(error: ConfigError) -> &'static str {
+        match error {
+            ConfigError::Damper(e) => e.field,
+            ConfigError::Invalid { field, .. } => field,
+        }
+    }
+
+    #[test]
+    fn defaults_are_valid() {
+        assert_eq!(ControllerConfig::<f64>::default().validate(), Ok(()));
+        assert_eq!(ControllerConfig::<f32>::default().validate(), Ok(()));
+    }
+
+    #[test]
+    fn errors_name_the_bad_field() {
+        let c = ControllerConfig::<f64> {
+            law: LawConfig::Nsv(NsvGains { stiffness: 15e3, damping: 10e3 }),
+            ..Default::default()
+        };
+        assert_eq!(field(c.validate().unwrap_err()), "law.stiffness");
+        let c = ControllerConfig::<f64> {
+            law: LawConfig::Add(OnOffGains { on_current: 2.5 }),
+            ..Default::default()
+        };
+        assert_eq!(field(c.validate().unwrap_err()), "law.on_current");
+        let mut c = ControllerConfig::<f64>::default();
+        c.damper.slope = -1.0;
+        assert_eq!(field(c.validate().unwrap_err()), "slope");
+        let mut c = ControllerConfig::<f64>::default();
+        c.fail_safe.force.max = -40e3;
+        assert_eq!(field(c.validate().unwrap_err()), "fail_safe.force.max");
+        let mut c = ControllerConfig::<f64>::default();
+        c.fail_safe.recovery_ticks = 0;
+        assert_eq!(field(c.validate().unwrap_err()), "fail_safe.recovery_ticks");
+        let mut c = ControllerConfig::<f64>::default();
+        c.current_dynamics.time_constant = Some(f64::NAN);
+        let error = c.validate().unwrap_err();
+        assert_eq!(field(error), "current_dynamics.time_constant");
+        assert!(format!("{error}").contains("current_dynamics.time_constant"));
+        let mut c = ControllerConfig::<f64>::default();
+        c.sensing.differentiator.cutoff_hz = 0.0;
+        assert_eq!(field(c.validate().unwrap_err()), "sensing.differentiator.cutoff_hz");
+    }
+}

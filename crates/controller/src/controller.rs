@@ -1,0 +1,334 @@
+//! The controller: per tick, for each damper, validate → estimate → law → track → shape current.
+//!
+//! ```text
+//! x ──validate──► differentiator ──► v, ẍ, vm ─────────────┐
+//! f ──validate──► y = x − (f − f0)/k ──► ẏ  (or observer)  ├─► law ─► clip + inverse ─► dynamics ─► i
+//! ẋ_s, ẍ_s, ẋ_u ──validate────────────────────────────────┘
+//! ```
+
+use mr_model::{QuadraticInCurrent, Real, Saturation, velocity_amplitude};
+
+use crate::differentiator::{Differentiator, DifferentiatorCoefficients};
+use crate::validation::{Debounce, SignalValidator, Validated};
+use crate::{
+    ConfigError, ControllerConfig, CurrentDynamics, DamperCommand, DamperEstimate, DamperFaults,
+    DamperMode, DamperSignals, Frame, LawInputs, RequiredSignals, StateEstimator, StateSource,
+    TrackingState, track_force,
+};
+
+/// Per-damper memory (`Copy`): validators, filters, observer and command-path state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct DamperMemory<T> {
+    displacement_check: SignalValidator<T>,
+    force_check: SignalValidator<T>,
+    body_velocity_check: SignalValidator<T>,
+    body_acceleration_check: SignalValidator<T>,
+    bogie_velocity_check: SignalValidator<T>,
+    displacement_filter: Differentiator<T>,
+    estimator: StateEstimator<T>,
+    velocity_amplitude: T,
+    dynamics: CurrentDynamics<T>,
+    applied_current: T,
+}
+
+impl<T: Real> DamperMemory<T> {
+    /// At rest, 0 A, no history, every signal usable from its first good sample.
+    fn power_up() -> Self {
+        Self {
+            displacement_check: SignalValidator::default(),
+            force_check: SignalValidator::default(),
+            body_velocity_check: SignalValidator::default(),
+            body_acceleration_check: SignalValidator::default(),
+            bogie_velocity_check: SignalValidator::default(),
+            displacement_filter: Differentiator::default(),
+            estimator: StateEstimator::default(),
+            velocity_amplitude: T::zero(),
+            dynamics: CurrentDynamics::default(),
+            applied_current: T::zero(),
+        }
+    }
+}
+
+/// A semi-active controller for `N` MR dampers sharing one configuration.
+///
+/// Holds no references and never allocates; `tick` costs a few hundred nanoseconds for four
+/// dampers (see `benches/controller.rs`).
+#[derive(Clone, Debug)]
+pub struct Controller<T, const N: usize> {
+    config: ControllerConfig<T>,
+    required: RequiredSignals,
+    coefficients: DifferentiatorCoefficients<T>,
+    dampers: [DamperMemory<T>; N],
+}
+
+impl<T: Real, const N: usize> Controller<T, N> {
+    /// A controller with a validated `config`, every damper at rest at 0 A.
+    pub fn new(config: ControllerConfig<T>) -> Result<Self, ConfigError> {
+        config.validate()?;
+        Ok(Self {
+            required: config.law.required_signals(),
+            coefficients: DifferentiatorCoefficients::new(
+                &config.sensing.differentiator,
+                config.fail_safe.dt_max,
+            ),
+            config,
+            dampers: [DamperMemory::power_up(); N],
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &ControllerConfig<T> {
+        &self.config
+    }
+
+    /// Forgets all history (filters, observers, fault latches, current dynamics), as at power-up.
+    pub fn reset(&mut self) {
+        self.dampers = [DamperMemory::power_up(); N];
+    }
+
+    /// One control tick: the commands for all dampers from this tick's measurements.
+    pub fn tick(&mut self, frame: &Frame<T, N>) -> [DamperCommand<T>; N] {
+        let dt = frame.dt;
+        let fail_safe = &self.config.fail_safe;
+        let step_ok = dt.is_finite() && dt >= fail_safe.dt_min && dt <= fail_safe.dt_max;
+        if step_ok && dt != self.coefficients.dt() {
+            self.coefficients =
+                DifferentiatorCoefficients::new(&self.config.sensing.differentiator, dt);
+        }
+        let context = TickContext {
+            config: &self.config,
+            required: self.required,
+            coefficients: &self.coefficients,
+            dt,
+        };
+        let mut index = 0;
+        self.dampers.each_mut().map(|memory| {
+            let signals = &frame.dampers[index];
+            index += 1;
+            if step_ok { context.damper(memory, signals) } else { context.bad_step(memory) }
+        })
+    }
+}
+
+/// What every damper of one tick shares.
+struct TickContext<'a, T> {
+    config: &'a ControllerConfig<T>,
+    required: RequiredSignals,
+    coefficients: &'a DifferentiatorCoefficients<T>,
+    dt: T,
+}
+
+impl<T: Real> TickContext<'_, T> {
+    fn debounce(&self) -> Debounce {
+        let fs = &self.config.fail_safe;
+        Debounce { fault_ticks: fs.fault_ticks, recovery_ticks: fs.recovery_ticks }
+    }
+
+    /// `dt` unusable: no signal can be checked or filtered; every damper goes safe.
+    fn bad_step(&self, memory: &mut DamperMemory<T>) -> DamperCommand<T> {
+        let faults = DamperFaults { step: true, ..DamperFaults::default() };
+        self.safe(memory, faults, None)
+    }
+
+    /// The safe current, bypassing the current dynamics; the achieved force is estimated when
+    /// the state is known.
+    fn safe(
+        &self,
+        memory: &mut DamperMemory<T>,
+        faults: DamperFaults,
+        state: Option<TrackingState<T>>,
+    ) -> DamperCommand<T> {
+        let nan = T::nan();
+        let current = self.config.fail_safe.safe_current;
+        memory.dynamics.force(current);
+        memory.applied_current = current;
+        let (achieved_force, estimate) = match state {
+            Some(s) => (
+                QuadraticInCurrent::at(
+                    &self.config.damper,
+                    s.internal_velocity,
+                    s.velocity_amplitude,
+                )
+                .force(current),
+                estimate(&s),
+            ),
+            None => (
+                nan,
+                DamperEstimate {
+                    relative_velocity: nan,
+                    velocity_amplitude: nan,
+                    internal_velocity: nan,
+                },
+            ),
+        };
+        DamperCommand {
+            current,
+            requested_current: current,
+            desired_force: nan,
+            achieved_force,
+            clipped: false,
+            saturation: Saturation::None,
+            mode: DamperMode::SafeCurrent,
+            faults,
+            estimate,
+        }
+    }
+
+    fn check(
+        &self,
+        validator: &mut SignalValidator<T>,
+        limits: &crate::SignalLimits<T>,
+        needed: bool,
+        sample: Option<T>,
+    ) -> Validated<T> {
+        if needed {
+            validator.check(limits, self.debounce(), self.dt, sample)
+        } else {
+            Validated::unchecked()
+        }
+    }
+
+    fn damper(&self, memory: &mut DamperMemory<T>, signals: &DamperSignals<T>) -> DamperCommand<T> {
+        let config = self.config;
+        let params = &config.damper;
+        let limits = &config.fail_safe;
+        let sensing = &config.sensing;
+        let dt = self.dt;
+        let uses_force_sensor = sensing.state_source == StateSource::ForceSensor;
+
+        let x = self.check(
+            &mut memory.displacement_check,
+            &limits.displacement,
+            true,
+            signals.displacement,
+        );
+        let f =
+            self.check(&mut memory.force_check, &limits.force, uses_force_sensor, signals.force);
+        let body_velocity = self.check(
+            &mut memory.body_velocity_check,
+            &limits.body_velocity,
+            self.required.body_velocity,
+            signals.body_velocity,
+        );
+        let body_acceleration = self.check(
+            &mut memory.body_acceleration_check,
+            &limits.body_acceleration,
+            self.required.body_acceleration,
+            signals.body_acceleration,
+        );
+        let bogie_velocity = self.check(
+            &mut memory.bogie_velocity_check,
+            &limits.bogie_velocity,
+            self.required.bogie_velocity,
+            signals.bogie_velocity,
+        );
+        let faults = DamperFaults {
+            displacement: x.flags,
+            force: f.flags,
+            body_velocity: body_velocity.flags,
+            body_acceleration: body_acceleration.flags,
+            bogie_velocity: bogie_velocity.flags,
+            step: false,
+        };
+
+        // Displacement: without it there is neither v nor an observer.
+        let Some(displacement) = x.value else {
+            memory.displacement_filter.reset();
+            memory.estimator.invalidate_model();
+            memory.estimator.restart_force_filter();
+            return self.safe(memory, faults, None);
+        };
+        let d = memory.displacement_filter.update(self.coefficients, displacement);
+        let raw_amplitude = velocity_amplitude(d.value, d.rate, d.second);
+        let vm = match sensing.amplitude_hold {
+            Some(tau) => {
+                raw_amplitude.max(memory.velocity_amplitude * (T::one() - dt / tau).max(T::zero()))
+            }
+            None => raw_amplitude,
+        };
+        memory.velocity_amplitude = vm;
+
+        // Internal state: force sensor, observer takeover, or observer by configuration.
+        let mut mode = DamperMode::ForceFeedback;
+        let internal_velocity = if uses_force_sensor && f.usable {
+            f.value.map(|force| {
+                memory.estimator.from_force(params, self.coefficients, displacement, force)
+            })
+        } else {
+            if uses_force_sensor {
+                match f.value {
+                    Some(force) => {
+                        memory.estimator.warm_up(params, self.coefficients, displacement, force)
+                    }
+                    None => memory.estimator.restart_force_filter(),
+                }
+                mode = DamperMode::ObserverTakeover;
+            } else {
+                mode = DamperMode::Observer;
+            }
+            if uses_force_sensor && !sensing.observer_fallback {
+                None
+            } else {
+                memory
+                    .estimator
+                    .from_model(params, displacement, memory.applied_current, vm, dt)
+                    .ok()
+            }
+        };
+        let Some(internal_velocity) = internal_velocity else {
+            return self.safe(memory, faults, None);
+        };
+        let state =
+            TrackingState { relative_velocity: d.rate, internal_velocity, velocity_amplitude: vm };
+
+        // The law's own signals.
+        let law_signal = |validated: &Validated<T>, needed: bool| {
+            if needed { validated.control_value() } else { Some(T::zero()) }
+        };
+        let (Some(body_velocity), Some(body_acceleration), Some(bogie_velocity)) = (
+            law_signal(&body_velocity, self.required.body_velocity),
+            law_signal(&body_acceleration, self.required.body_acceleration),
+            law_signal(&bogie_velocity, self.required.bogie_velocity),
+        ) else {
+            return self.safe(memory, faults, Some(state));
+        };
+        if !x.usable {
+            return self.safe(memory, faults, Some(state));
+        }
+
+        let inputs = LawInputs {
+            relative_displacement: displacement,
+            relative_velocity: d.rate,
+            body_velocity,
+            body_acceleration,
+            bogie_velocity,
+        };
+        let tracked = track_force(params, config.law.demand(&inputs), &state);
+        let current = memory.dynamics.apply(&config.current_dynamics, tracked.current, dt);
+        memory.applied_current = current;
+        let achieved_force = if current == tracked.current {
+            tracked.force
+        } else {
+            QuadraticInCurrent::at(params, internal_velocity, vm).force(current)
+        };
+        DamperCommand {
+            current,
+            requested_current: tracked.current,
+            desired_force: tracked.desired_force,
+            achieved_force,
+            clipped: tracked.clipped,
+            saturation: tracked.saturation,
+            mode,
+            faults,
+            estimate: estimate(&state),
+        }
+    }
+}
+
+fn estimate<T: Copy>(state: &TrackingState<T>) -> DamperEstimate<T> {
+    DamperEstimate {
+        relative_velocity: state.relative_velocity,
+        velocity_amplitude: state.velocity_amplitude,
+        internal_velocity: state.internal_velocity,
+    }
+}
