@@ -11,6 +11,7 @@ use crate::{
 /// How the controller senses the damper state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct SensingConfig<T> {
     /// Source of the internal state `ẏ` for the inverse (default: the force sensor).
@@ -42,6 +43,7 @@ impl<T: Real> Default for SensingConfig<T> {
 /// force feedback, observer fallback, all checks on and no current dynamics.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct ControllerConfig<T> {
     /// The damper model (inverse, clipping, observer).

@@ -13,6 +13,7 @@ use mr_model::Real;
 /// Coil-current dynamics; `None` disables a stage.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct CurrentDynamicsConfig<T> {
     /// Largest rate of change of the command, A/s (> 0), or `None` (default: no limit).

@@ -28,6 +28,7 @@ use mr_model::{Real, real};
 /// Cutoff and damping of the differentiator.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct DifferentiatorConfig<T> {
     /// Cutoff (natural) frequency `f_c = ω / 2π`, Hz (default 80 Hz: well above the 0.5–10 Hz

@@ -16,6 +16,7 @@ use crate::{FaultFlags, SignalLimits};
 /// The fail-safe configuration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct FailSafeConfig<T> {
     /// Current of the safe state, A, in `[0, i_max]` (default 0 A: passive-off, the state an MR

@@ -27,6 +27,7 @@ use mr_model::Real;
 /// Gain of the passive-on law.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct PassiveOnGains<T> {
     /// Constant coil current, A (default 2 A, the largest current of the type-C damper).
@@ -36,6 +37,7 @@ pub struct PassiveOnGains<T> {
 /// Gain of a viscous law `f = c v`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct ViscousGains<T> {
     /// Damping `c`, N·s/m (default 10 kN·s/m, the CRH3 hydraulic damper, System A).
@@ -45,6 +47,7 @@ pub struct ViscousGains<T> {
 /// Gain of the skyhook law `f = c_sh ẋ_s` (eq 5.10).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct SkyhookGains<T> {
     /// Skyhook damping `c_sh`, N·s/m (default 50 kN·s/m, the thesis's quarter car).
@@ -54,6 +57,7 @@ pub struct SkyhookGains<T> {
 /// Gain of the groundhook law `f = −c_gh ẋ_u`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct GroundhookGains<T> {
     /// Groundhook damping `c_gh`, N·s/m (default 50 kN·s/m, the skyhook value; the thesis has none).
@@ -63,6 +67,7 @@ pub struct GroundhookGains<T> {
 /// Current of a two-state (on–off) law.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct OnOffGains<T> {
     /// Current of the "on" state, A (default 2 A); the "off" state is 0 A (passive-off).
@@ -72,6 +77,7 @@ pub struct OnOffGains<T> {
 /// Gains of negative stiffness with viscous damping `f = k x_rel + c v` (eq 5.11).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct NsvGains<T> {
     /// Emulated stiffness `k_nsv`, N/m, ≤ 0 (default −15 kN/m, the thesis's 15-DOF vehicle).
@@ -83,6 +89,7 @@ pub struct NsvGains<T> {
 /// Gains of negative stiffness with friction damping `f = k x_rel + f_c sign(v)` (eq 5.26).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct NsfGains<T> {
     /// Emulated stiffness `k_nsf`, N/m, ≤ 0 (default −15 kN/m, the 15-DOF vehicle).
@@ -113,12 +120,14 @@ gains_default! {
 
 /// A control law with its gains. `Default` is clipped NSV with the thesis's 15-DOF vehicle gains.
 ///
-/// In TOML: `[law]` with `kind = "nsv"`, `stiffness = -15e3`, `damping = 10e3`
-/// (`kind` one of `passive_off`, `passive_on`, `viscous`, `skyhook`, `on_off_skyhook`,
-/// `groundhook`, `nsv`, `nsf`, `add`; missing gains take their defaults).
+/// Serialised externally tagged in snake_case (works without an allocator): in TOML
+/// `law = "passive_off"`, or a table `[law.nsv]` with `stiffness = -15e3`, `damping = 10e3`
+/// (tables `passive_on`, `viscous`, `skyhook`, `on_off_skyhook`, `groundhook`, `nsv`, `nsf`,
+/// `add`; missing gains take their defaults, unknown ones are rejected).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "snake_case"))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum LawConfig<T> {
     /// Passive-off: 0 A.
     PassiveOff,

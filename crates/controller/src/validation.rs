@@ -15,6 +15,7 @@ use mr_model::{Real, real};
 /// Limits of one signal.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: Real + serde::Deserialize<'de>")))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct SignalLimits<T> {
     /// Smallest plausible value (signal units).
