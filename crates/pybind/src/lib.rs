@@ -1,0 +1,37 @@
+//! # mrtrain-py — the extension module `mrtrain._native`
+//!
+//! pyo3 + rust-numpy bindings of the mrtrain crates, re-exported by the Python package
+//! `mrtrain` (`python/mrtrain/__init__.py`, typed by `python/mrtrain/_native.pyi`). NumPy arrays
+//! in and out, SI units, the GIL released around every loop over samples, and every bad input a
+//! `ValueError`/`TypeError` naming the argument (never a Rust panic).
+//!
+//! One module per bound crate: [`damper`] (mr-model). The conversions shared by all of them live
+//! in [`convert`].
+
+pub mod convert;
+pub mod damper;
+pub mod signals;
+
+use pyo3::prelude::*;
+
+/// Rust core of the `mrtrain` package (MR-damper train suspensions). Import `mrtrain` instead.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<damper::DamperParams>()?;
+    m.add_class::<damper::Damper>()?;
+    m.add_class::<damper::HysteresisLoop>()?;
+    m.add_function(wrap_pyfunction!(damper::simulate_damper, m)?)?;
+    m.add_function(wrap_pyfunction!(damper::estimate_velocity_amplitude, m)?)?;
+    m.add_function(wrap_pyfunction!(damper::hysteresis_loop, m)?)?;
+    m.add_function(wrap_pyfunction!(damper::inverse_current, m)?)?;
+    m.add_function(wrap_pyfunction!(damper::passive_off_force, m)?)?;
+    m.add_function(wrap_pyfunction!(damper::is_dissipative, m)?)?;
+    m.add_function(wrap_pyfunction!(damper::velocity_amplitude, m)?)?;
+    m.add_function(wrap_pyfunction!(damper::internal_state_from_force, m)?)?;
+    m.add("SATURATION_NONE", damper::SATURATION_NONE)?;
+    m.add("SATURATION_AT_ZERO_CURRENT", damper::SATURATION_AT_ZERO_CURRENT)?;
+    m.add("SATURATION_AT_MAX_CURRENT", damper::SATURATION_AT_MAX_CURRENT)?;
+    m.add("SATURATION_NO_AUTHORITY", damper::SATURATION_NO_AUTHORITY)?;
+    Ok(())
+}

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The Python package's test: `pip install ".[test]"` from the repo root into a fresh venv (which
+# builds the wheel with maturin, release profile, into the shared target dir), then its pytest
+# suite with warnings as errors. Also builds the `mrtrain` CLI that the suite compares against.
+# Needs python3 (>= 3.9) with the venv module, cargo, and PyPI for maturin/numpy/pytest/mcap.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+repo=$PWD
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$repo/target}"
+export CARGO_TERM_COLOR=never
+venv="$repo/.venv-test"
+
+if [ -z "${MRTRAIN_CLI:-}" ]; then
+    echo "--> Rust CLI (reference for the comparison tests)"
+    cargo build --release --locked --bin mrtrain
+    export MRTRAIN_CLI="$CARGO_TARGET_DIR/release/mrtrain"
+else
+    echo "--> Rust CLI given: MRTRAIN_CLI=$MRTRAIN_CLI"
+fi
+
+echo "--> fresh venv $venv"
+rm -rf "$venv"
+python3 -m venv "$venv"
+py="$venv/bin/python"
+"$py" -m pip install --quiet --disable-pip-version-check --upgrade pip
+
+echo "--> pip install \".[test]\" (maturin builds the abi3 wheel, release)"
+"$py" -m pip install --disable-pip-version-check --progress-bar off ".[test]"
+
+echo "--> pytest"
+# Run from outside the source tree so `import mrtrain` is the installed wheel, not python/.
+cd "$venv"
+"$py" -c 'import mrtrain, sys; print("mrtrain", mrtrain.__version__, "from", mrtrain.__file__)'
+"$py" -m pytest -c "$repo/pyproject.toml" --rootdir "$repo" -p no:cacheprovider "$repo/python/tests"
