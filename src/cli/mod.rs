@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod comfort;
 mod damper;
 
 /// Semi-active MR-damper suspensions for high-speed trains (after the CRH3 thesis).
@@ -18,6 +19,9 @@ enum Command {
     /// MR damper model: hysteresis loops of the forward model.
     #[command(subcommand)]
     Damper(damper::DamperCommand),
+    /// Ride comfort of an acceleration record (CSV): UIC 513 / EN 12299 N_MV with its rating,
+    /// continuous comfort C_c statistics and Sperling Wz.
+    Comfort(comfort::ComfortArgs),
 }
 
 /// A user-facing failure: printed as `error: …`, exit code 2 (bad input) or 1 (failed run).
@@ -51,6 +55,7 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Damper(command) => damper::run(command),
+        Command::Comfort(args) => comfort::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
