@@ -1,1 +1,6 @@
 //! Vehicle simulator: quarter car, 15-DOF lateral vehicle, track, ride comfort, closed loop.
+
+pub mod lateral;
+pub mod quarter_car;
+pub mod rk4;
+pub mod validate;
