@@ -3,4 +3,5 @@
 pub mod lateral;
 pub mod quarter_car;
 pub mod rk4;
+pub mod track;
 pub mod validate;
