@@ -4,8 +4,8 @@
 use mr_model::{ParamError, Real, VepParams};
 
 use crate::{
-    CurrentDynamicsConfig, DifferentiatorConfig, FailSafeConfig, LawConfig, SignalLimits,
-    StateSource,
+    CurrentDynamicsConfig, DifferentiatorConfig, FailSafeConfig, InternalVelocity, LawConfig,
+    SignalLimits, StateSource,
 };
 
 /// How the controller senses the damper state.
@@ -19,6 +19,8 @@ pub struct SensingConfig<T> {
     /// With the force sensor as source: let the model-based observer take over when the force
     /// signal faults, instead of going to the safe current (default true).
     pub observer_fallback: bool,
+    /// Present or predicted internal velocity for the inverse (default: predicted).
+    pub internal_velocity: InternalVelocity,
     /// The differentiator for `v, ẍ` from the LVDT and `ẏ` from the force signal.
     pub differentiator: DifferentiatorConfig<T>,
     /// Hold of the velocity amplitude, s: `vm = max(vm_raw, vm_prev (1 − dt/τ))`, a peak hold
@@ -33,6 +35,7 @@ impl<T: Real> Default for SensingConfig<T> {
         Self {
             state_source: StateSource::ForceSensor,
             observer_fallback: true,
+            internal_velocity: InternalVelocity::Predicted,
             differentiator: DifferentiatorConfig::default(),
             amplitude_hold: None,
         }

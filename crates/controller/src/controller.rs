@@ -12,8 +12,8 @@ use crate::differentiator::{Differentiator, DifferentiatorCoefficients};
 use crate::validation::{Debounce, SignalValidator, Validated};
 use crate::{
     ConfigError, ControllerConfig, CurrentDynamics, DamperCommand, DamperEstimate, DamperFaults,
-    DamperMode, DamperSignals, Frame, LawInputs, RequiredSignals, StateEstimator, StateSource,
-    TrackingState, track_force,
+    DamperMode, DamperSignals, Frame, InternalVelocity, LawInputs, RequiredSignals, StateEstimator,
+    StateSource, TrackingState, track_force,
 };
 
 /// Per-damper memory (`Copy`): validators, filters, observer and command-path state.
@@ -274,6 +274,14 @@ impl<T: Real> TickContext<'_, T> {
                     .from_model(params, displacement, memory.applied_current, vm, dt)
                     .ok()
             }
+        };
+        let internal_velocity = match (internal_velocity, sensing.internal_velocity) {
+            (Some(present), InternalVelocity::Present) => Some(present),
+            (Some(_), InternalVelocity::Predicted) => memory
+                .estimator
+                .predict(params, displacement + d.rate * dt, memory.applied_current, vm, dt)
+                .ok(),
+            (None, _) => None,
         };
         let Some(internal_velocity) = internal_velocity else {
             return self.safe(memory, faults, None);

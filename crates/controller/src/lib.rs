@@ -60,6 +60,6 @@ pub use law::{
     Demand, GroundhookGains, LawConfig, LawInputs, NsfGains, NsvGains, OnOffGains, PassiveOnGains,
     RequiredSignals, SkyhookGains, ViscousGains,
 };
-pub use observer::{StateEstimator, StateSource};
+pub use observer::{InternalVelocity, StateEstimator, StateSource};
 pub use tracking::{Tracked, TrackingState, track_force};
 pub use validation::{Debounce, FaultFlags, SignalLimits, SignalValidator, Validated};

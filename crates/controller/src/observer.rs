@@ -7,6 +7,9 @@
 //! - **Observer**: the mr-model forward model ([`mr_model::step`]) driven by the measured `x`, the
 //!   current applied over the last tick and the estimated `vm`; `ẏ` is the model's.
 //!
+//! Either way, [`InternalVelocity::Predicted`] (the default) then predicts `ẏ` at the end of the
+//! coming tick, over which the new current acts, by one forward-model step from that state.
+//!
 //! While the force signal is healthy the observer is slaved to it (its state is overwritten with
 //! the measured `y`, `ẏ` each tick, which costs nothing), so when the force signal faults the
 //! observer takes over from the last measured state without a transient.
@@ -25,6 +28,23 @@ pub enum StateSource {
     ForceSensor,
     /// The model-based observer only (no force sensor fitted).
     Observer,
+}
+
+/// Which internal velocity the inverse model uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum InternalVelocity {
+    /// The present estimate: the thesis's `ẏ = ẋ − ḟ/k` through the differentiator (force
+    /// sensor), or the observer's `ẏ` at this tick. Lags by the differentiator delay (force sensor)
+    /// and by one tick (both), since the current acts over the coming tick.
+    Present,
+    /// `ẏ` at the end of the coming tick, predicted by one forward-model step from the present
+    /// state (measured `y` from the force sensor, or the observer's) to `x + v̂ dt` with the current
+    /// applied so far (default). Costs one forward step; removes the lags above (see the
+    /// tracking test: 4 % instead of 14 % RMS error with force feedback).
+    #[default]
+    Predicted,
 }
 
 /// Per-damper state of the internal-state estimator (`Copy`): the differentiator of the measured
@@ -95,6 +115,27 @@ impl<T: Real> StateEstimator<T> {
     ) {
         let internal_displacement = displacement - (force - params.force_offset) / params.stiffness;
         self.internal_filter.update(coefficients, internal_displacement);
+    }
+
+    /// Internal velocity `ẏ` (m/s) predicted for the end of the coming tick: one forward-model step
+    /// of a copy of the present state (measured or observed) to the predicted displacement
+    /// `x + v̂ dt` (m) with the current applied so far (A) and `vm` (m/s). The state is unchanged.
+    #[inline]
+    pub fn predict(
+        &self,
+        params: &VepParams<T>,
+        predicted_displacement: T,
+        applied_current: T,
+        velocity_amplitude: T,
+        dt: T,
+    ) -> Result<T, StepError> {
+        let mut model = self.model;
+        let input = DamperInput {
+            displacement: predicted_displacement,
+            current: applied_current,
+            velocity_amplitude,
+        };
+        step(params, &mut model, input, dt).map(|out| out.internal_velocity)
     }
 
     /// The force signal was lost: restart its differentiator.
