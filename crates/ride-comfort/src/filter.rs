@@ -19,7 +19,9 @@
 //!   `|B|² = |H_analog|² · |A|²` (`A` the digital denominator) at DC, at the factor's corner
 //!   frequency (capped at fs/8) and at fs/4, the top of the band the filter is specified for;
 //!   then `b1 = (√B0 − √B1)/2`, `W = (√B0 + √B1)/2`, `b0 = (W + √(W² + B2))/2`,
-//!   `b2 = −B2/(4 b0)`.
+//!   `b2 = −B2/(4 b0)`. (`B1 ≥ 0` and `W² + B2 ≥ 0` are needed for real coefficients; they
+//!   hold with margin for both weightings at every tested rate, and the code clamps them at 0
+//!   only against rounding.)
 //! * **High-pass** factor (numerator `s²`): numerator `g (1 − z⁻¹)²`, which keeps the exact double
 //!   zero at DC, with `g` matching the analog magnitude at fs/4.
 //!

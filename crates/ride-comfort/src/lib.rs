@@ -6,7 +6,7 @@
 //! * the UIC 513 / EN 12299 simplified comfort index `N_MV` ([`n_mv`]), its lateral part
 //!   `6 a_YP95` used by the thesis ([`lateral_comfort`]) and the rating word of the UIC scale;
 //! * the continuous comfort `C_c(t)`, a causal 5 s moving weighted RMS ([`continuous_comfort`]);
-//! * the Sperling ride index `Wz` from a Welch PSD ([`sperling`]).
+//! * the Sperling ride index `Wz` from a Welch PSD ([`sperling()`]).
 //!
 //! Accelerations are in m/s², sample rates in Hz, times in s. Every function validates its
 //! input and returns a [`ComfortError`] naming the problem; nothing panics on user data.
