@@ -19,9 +19,10 @@
 //!   `|B|² = |H_analog|² · |A|²` (`A` the digital denominator) at DC, at the factor's corner
 //!   frequency (capped at fs/8) and at fs/4, the top of the band the filter is specified for;
 //!   then `b1 = (√B0 − √B1)/2`, `W = (√B0 + √B1)/2`, `b0 = (W + √(W² + B2))/2`,
-//!   `b2 = −B2/(4 b0)`. (`B1 ≥ 0` and `W² + B2 ≥ 0` are needed for real coefficients; they
-//!   hold with margin for both weightings at every tested rate, and the code clamps them at 0
-//!   only against rounding.)
+//!   `b2 = −B2/(4 b0)`. (`B1 ≥ 0` and `W² + B2 ≥ 0` are needed for real coefficients. They
+//!   hold for both weightings at every tested rate; for the step factor `W² + B2 = (b0 − b2)²`
+//!   is small, its zeros lying near the unit circle, `b2/b0 ≈ e^{−ω5 T/Q5}`, and the code
+//!   clamps both at 0 against rounding.)
 //! * **High-pass** factor (numerator `s²`): numerator `g (1 − z⁻¹)²`, which keeps the exact double
 //!   zero at DC, with `g` matching the analog magnitude at fs/4.
 //!
