@@ -3,8 +3,13 @@
 //!
 //! # Coordinates
 //!
-//! `s` (m) is the distance along the track from its start. Lateral positions are positive towards
-//! the **left** rail, so `y_l = a + g/2`, `y_r = a − g/2` (alignment `a`, gauge deviation `g`).
+//! `s` (m) is the distance along the track from its start. Lateral rail positions are along the
+//! plant's `y` axis ([`crate::lateral`]: x forward, y lateral, z down, left side at negative y).
+//! Alignment `a` and gauge deviation `g` combine as SPEC §6 writes, `y_l = a + g/2`,
+//! `y_r = a − g/2`, i.e. `g = y_l − y_r`; with the left rail at negative y a positive `g` so
+//! defined narrows the gauge. The sign is immaterial for random tracks (the gauge process is
+//! symmetric) and for the 15-DOF model, whose wheelsets feel only `F_tyjl + F_tyjr`, i.e.
+//! `y_l + y_r = 2a`. Measured CSV columns are positions on that same y axis.
 //! A [`Track`] is zero before its start and beyond its end (see each variant); random tracks fade
 //! in from zero over `taper_m` so that the step at the start is removed, and
 //! [`WheelsetSpacing::track_length_m`] sizes a track so a run never leaves it.
@@ -15,6 +20,21 @@
 //! (2l + 2b)/V`; at constant speed that is the track point `s_1 − V τ_j`, i.e. distance offsets
 //! `0, 2b, 2l, 2l + 2b` behind the leading wheelset at `s_1`. [`Track::lateral_at_wheelsets`]
 //! evaluates all four without allocating.
+//!
+//! ```
+//! use vehicle::track::{TrackConfig, WheelsetSpacing};
+//!
+//! let spacing = WheelsetSpacing::default(); // l = 8.75 m, b = 1.25 m
+//! let speed = 300.0 / 3.6; // m/s
+//! let track = TrackConfig::default().build(spacing.track_length_m(speed, 30.0)?)?;
+//! // leading wheelset starts one vehicle length in, so all four are on the track at t = 0
+//! let s0 = spacing.vehicle_length_m();
+//! // the plant's rail input `[[y_ejl, y_ejr]; 4]` at time t (s)
+//! let rails = |t: f64| track.lateral_at_wheelsets(s0 + speed * t, &spacing).map(<[f64; 2]>::from);
+//! assert_eq!(rails(0.0)[3], [0.0, 0.0]); // trailing wheelset at s = 0, where the fade-in starts
+//! assert!(rails(1.0)[0][0].abs() < 0.02); // a few mm
+//! # Ok::<(), vehicle::track::TrackError>(())
+//! ```
 
 mod config;
 mod deterministic;
@@ -33,13 +53,20 @@ pub use measured::{CsvError, CsvProblem};
 pub use sampled::SampledRails;
 pub use spectrum::{Component, TrackSpectrum};
 
-/// Lateral positions of the two rails at one track point, m (positive towards the left rail).
+/// Lateral positions of the two rails at one track point, m (plant y axis, module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RailLateral {
     /// Left rail lateral irregularity `y_l`, m.
     pub left: f64,
     /// Right rail lateral irregularity `y_r`, m.
     pub right: f64,
+}
+
+impl From<RailLateral> for [f64; 2] {
+    /// `[y_l, y_r]`, m: the `[y_ejl, y_ejr]` layout of [`crate::lateral`]'s rail input.
+    fn from(rails: RailLateral) -> Self {
+        [rails.left, rails.right]
+    }
 }
 
 impl RailLateral {
@@ -102,19 +129,19 @@ impl Track {
     }
 }
 
-/// Longitudinal wheelset geometry of one car (SPEC §5, Table 5.4): half the bogie-centre distance
+/// Longitudinal wheelset geometry of one car (SPEC §5, Table 5.4): half the truck-centre distance
 /// `l` and half the truck wheelbase `b`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WheelsetSpacing {
-    /// Half distance between the bogie centres `l`, m (CRH3: 8.75).
-    pub half_bogie_distance_m: f64,
+    /// Half the distance between the truck centres `l`, m (CRH3: 8.75).
+    pub half_truck_spacing_m: f64,
     /// Half wheelbase of a truck `b`, m (CRH3: 1.25).
     pub half_wheelbase_m: f64,
 }
 
 impl Default for WheelsetSpacing {
     fn default() -> Self {
-        Self { half_bogie_distance_m: 8.75, half_wheelbase_m: 1.25 }
+        Self { half_truck_spacing_m: 8.75, half_wheelbase_m: 1.25 }
     }
 }
 
@@ -125,10 +152,10 @@ impl WheelsetSpacing {
         if !(b.is_finite() && b > 0.0) {
             return Err(TrackError::invalid("half_wheelbase_m", b, "finite and > 0"));
         }
-        let l = self.half_bogie_distance_m;
+        let l = self.half_truck_spacing_m;
         if !(l.is_finite() && l > b) {
             return Err(TrackError::invalid(
-                "half_bogie_distance_m",
+                "half_truck_spacing_m",
                 l,
                 "finite and > half_wheelbase_m",
             ));
@@ -138,7 +165,7 @@ impl WheelsetSpacing {
 
     /// Distances of wheelsets 1..4 behind the leading one, m: `0, 2b, 2l, 2l + 2b`.
     pub fn offsets_m(&self) -> [f64; 4] {
-        let (l, b) = (self.half_bogie_distance_m, self.half_wheelbase_m);
+        let (l, b) = (self.half_truck_spacing_m, self.half_wheelbase_m);
         [0.0, 2.0 * b, 2.0 * l, 2.0 * l + 2.0 * b]
     }
 
@@ -257,7 +284,7 @@ mod tests {
     fn each_wheelset_sees_the_leading_input_delayed() {
         let track =
             Track::Sinusoid(Sinusoid { amplitude_m: 3e-3, wavelength_m: 23.0, start_m: 0.0 });
-        let spacing = WheelsetSpacing { half_bogie_distance_m: 9.0, half_wheelbase_m: 1.5 };
+        let spacing = WheelsetSpacing { half_truck_spacing_m: 9.0, half_wheelbase_m: 1.5 };
         let v = 70.0;
         let tau = spacing.delays_s(v).unwrap();
         let lead = |t: f64| spacing.vehicle_length_m() + v * t;
@@ -275,11 +302,12 @@ mod tests {
         let rails = RailLateral::from_alignment_gauge(2e-3, 1e-3);
         assert_eq!((rails.left, rails.right), (2.5e-3, 1.5e-3));
         assert!((rails.alignment() - 2e-3).abs() < 1e-18 && (rails.gauge() - 1e-3).abs() < 1e-18);
+        assert_eq!(<[f64; 2]>::from(rails), [2.5e-3, 1.5e-3]);
         assert!(WheelsetSpacing::default().validate().is_ok());
-        let bad = WheelsetSpacing { half_bogie_distance_m: 1.0, half_wheelbase_m: 1.25 };
+        let bad = WheelsetSpacing { half_truck_spacing_m: 1.0, half_wheelbase_m: 1.25 };
         assert!(matches!(
             bad.validate(),
-            Err(TrackError::Invalid { field: "half_bogie_distance_m", .. })
+            Err(TrackError::Invalid { field: "half_truck_spacing_m", .. })
         ));
         let bad = WheelsetSpacing { half_wheelbase_m: -1.0, ..WheelsetSpacing::default() };
         assert!(matches!(
