@@ -47,8 +47,9 @@ use super::{Component, RailLateral, SampledRails, TrackError, TrackSpectrum};
 const PERIODS_OF_LONGEST_WAVELENGTH: f64 = 32.0;
 /// Grid points per shortest wavelength, at least.
 const SAMPLES_PER_SHORTEST_WAVELENGTH: f64 = 4.0;
-/// Largest FFT length (2^26 samples, 1 GiB of scratch): guards memory against absurd configs.
-const MAX_SAMPLES: usize = 1 << 26;
+/// Largest FFT length (2^24 samples: 840 km at 0.05 m, 384 MiB of scratch): guards memory
+/// against absurd configs.
+const MAX_SAMPLES: usize = 1 << 24;
 
 /// A seeded random track drawn from a spectrum over a wavelength band (serde config).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -85,7 +86,7 @@ impl Default for RandomTrack {
 
 impl RandomTrack {
     /// Checks the band (0 < λ_min < λ_max, finite, inside the spectrum's published range if it
-    /// has one), the spacing (0 < Δs ≤ λ_min/4) and the taper (finite, ≥ 0).
+    /// has one), the spacing (0 < Δs ≤ λ_min/4, λ_max ≤ 2^19 Δs) and the taper (finite, ≥ 0).
     pub fn validate(&self) -> Result<(), TrackError> {
         let (lo, hi) = (self.min_wavelength_m, self.max_wavelength_m);
         if !(lo.is_finite() && lo > 0.0) {
@@ -123,7 +124,19 @@ impl RandomTrack {
         if !(self.taper_m.is_finite() && self.taper_m >= 0.0) {
             return Err(TrackError::invalid("taper_m", self.taper_m, "finite and >= 0"));
         }
+        if self.min_period_samples() > MAX_SAMPLES as f64 {
+            return Err(TrackError::invalid(
+                "max_wavelength_m",
+                hi,
+                "at most 2^19 spacings (the FFT period holds 32 longest wavelengths)",
+            ));
+        }
         Ok(())
+    }
+
+    /// Fewest FFT points: the period must hold 32 longest wavelengths.
+    fn min_period_samples(&self) -> f64 {
+        PERIODS_OF_LONGEST_WAVELENGTH * self.max_wavelength_m / self.spacing_m
     }
 
     /// Angular-frequency band `(2π/λ_max, 2π/λ_min)`, rad/m.
@@ -145,9 +158,9 @@ impl RandomTrack {
         }
         let samples = (length_m / self.spacing_m).ceil() + 1.0;
         if samples > MAX_SAMPLES as f64 {
-            return Err(TrackError::invalid("length", length_m, "at most 2^26 grid points"));
+            return Err(TrackError::invalid("length", length_m, "at most 2^24 grid points"));
         }
-        // Checked above: 2 ≤ samples ≤ 2^26.
+        // Checked above: 2 ≤ samples ≤ 2^24.
         Ok(samples as usize)
     }
 
@@ -156,19 +169,8 @@ impl RandomTrack {
     pub fn realise(&self, component: Component, length_m: f64) -> Result<Vec<f64>, TrackError> {
         self.validate()?;
         let samples = self.samples_for(length_m)?;
-        let min_samples = PERIODS_OF_LONGEST_WAVELENGTH * self.max_wavelength_m / self.spacing_m;
-        if min_samples > MAX_SAMPLES as f64 {
-            return Err(TrackError::invalid(
-                "max_wavelength_m",
-                self.max_wavelength_m,
-                "at most 2^21 spacings (the FFT period holds 32 longest wavelengths)",
-            ));
-        }
-        // Checked above: min_samples ≤ 2^26.
-        let period = samples.max(min_samples.ceil() as usize).next_power_of_two();
-        if period > MAX_SAMPLES {
-            return Err(TrackError::invalid("length", length_m, "at most 2^26 grid points"));
-        }
+        // Both ≤ 2^24 (checked by `validate` and `samples_for`), so the period is too.
+        let period = samples.max(self.min_period_samples().ceil() as usize).next_power_of_two();
         Ok(self.realise_period(component, period, samples))
     }
 
@@ -420,6 +422,7 @@ mod tests {
             (RandomTrack { spacing_m: 0.0, ..ok }, "spacing_m"),
             (RandomTrack { spacing_m: 0.6, ..ok }, "spacing_m"),
             (RandomTrack { taper_m: -5.0, ..ok }, "taper_m"),
+            (RandomTrack { max_wavelength_m: 1e5, ..ok }, "max_wavelength_m"),
             (
                 RandomTrack { spectrum: TrackSpectrum::Chinese, min_wavelength_m: 1.0, ..ok },
                 "min_wavelength_m",
