@@ -28,15 +28,15 @@ pub enum SecondaryLateralDampers {
 pub struct SuspensionForces {
     /// Secondary longitudinal `F_sx` (eqs 5.43–5.46).
     pub secondary_longitudinal: [[f64; 2]; 2],
-    /// Secondary lateral `F_sy` including the damper forces (eqs 5.47–5.50, [fix] `θ_c h_cs`).
+    /// Secondary lateral `F_sy` including the damper forces (eqs 5.47–5.50, \[fix\] `θ_c h_cs`).
     pub secondary_lateral: [[f64; 2]; 2],
-    /// Secondary vertical `F_sz` (eqs 5.51–5.54, [fix] label of 5.54).
+    /// Secondary vertical `F_sz` (eqs 5.51–5.54, \[fix\] label of 5.54).
     pub secondary_vertical: [[f64; 2]; 2],
     /// Primary longitudinal `F_px` (eqs 5.55–5.62).
     pub primary_longitudinal: [[f64; 2]; 4],
     /// Primary lateral `F_py` (eqs 5.63–5.70).
     pub primary_lateral: [[f64; 2]; 4],
-    /// Wheel–rail lateral `F_ty` (eqs 5.71–5.78, [fix] labels of 5.77–5.78).
+    /// Wheel–rail lateral `F_ty` (eqs 5.71–5.78, \[fix\] labels of 5.77–5.78).
     pub wheel_rail: [[f64; 2]; 4],
 }
 
@@ -88,6 +88,8 @@ pub struct LateralVehicle {
     dampers: SecondaryLateralDampers,
     /// The `c_sy` in effect: the parameter with hydraulic dampers, 0 without.
     lateral_damping: f64,
+    /// Reciprocal masses and inertias in [`dof`] order (the mass matrix is diagonal).
+    inverse_mass: [f64; DOFS],
 }
 
 /// Sign `s_j` of the wheelset's position on its truck: +1 leading (j = 1, 3), −1 trailing.
@@ -106,7 +108,19 @@ impl LateralVehicle {
             SecondaryLateralDampers::Hydraulic => params.secondary_lateral_damping,
             SecondaryLateralDampers::External => 0.0,
         };
-        Ok(Self { params, dampers, lateral_damping })
+        let mut mass = [0.0; DOFS];
+        mass[dof::BODY_LATERAL] = params.body_mass;
+        mass[dof::BODY_YAW] = params.body_yaw_inertia;
+        mass[dof::BODY_ROLL] = params.body_roll_inertia;
+        for i in 0..2 {
+            mass[dof::TRUCK_LATERAL[i]] = params.truck_mass;
+            mass[dof::TRUCK_YAW[i]] = params.truck_yaw_inertia;
+        }
+        for j in 0..4 {
+            mass[dof::WHEELSET_LATERAL[j]] = params.wheelset_mass;
+            mass[dof::WHEELSET_YAW[j]] = params.wheelset_yaw_inertia;
+        }
+        Ok(Self { params, dampers, lateral_damping, inverse_mass: mass.map(|m| 1.0 / m) })
     }
 
     /// The parameters the plant was built with.
@@ -180,7 +194,7 @@ impl LateralVehicle {
         out
     }
 
-    /// Accelerations of every DOF (eqs 5.28–5.42 with the §5 [fix] of 5.32/5.34) from the forces.
+    /// Accelerations of every DOF (eqs 5.28–5.42 with the §5 \[fix\] of 5.32/5.34) from the forces.
     #[inline]
     pub fn accelerations(&self, forces: &SuspensionForces) -> [f64; DOFS] {
         let p = &self.params;
@@ -195,36 +209,31 @@ impl LateralVehicle {
         let diff = |f: [f64; 2]| f[0] - f[1];
         let f = forces;
         let (sy_l, sy_t) = (sum(f.secondary_lateral[0]), sum(f.secondary_lateral[1]));
-        let mut a = [0.0; DOFS];
-        a[dof::BODY_LATERAL] = (sy_l + sy_t) / p.body_mass;
-        a[dof::BODY_YAW] = (sy_l * l - sy_t * l
+        // Generalised forces (N, N·m), scaled by the inverse mass matrix at the end.
+        let mut g = [0.0; DOFS];
+        g[dof::BODY_LATERAL] = sy_l + sy_t;
+        g[dof::BODY_YAW] = sy_l * l - sy_t * l
             + diff(f.secondary_longitudinal[0]) * ds
-            + diff(f.secondary_longitudinal[1]) * ds)
-            / p.body_yaw_inertia;
-        a[dof::BODY_ROLL] = (-diff(f.secondary_vertical[0]) * ds
+            + diff(f.secondary_longitudinal[1]) * ds;
+        g[dof::BODY_ROLL] = -diff(f.secondary_vertical[0]) * ds
             - diff(f.secondary_vertical[1]) * ds
             - sy_l * h
-            - sy_t * h)
-            / p.body_roll_inertia;
+            - sy_t * h;
         for i in 0..2 {
             let (lead, trail) = (2 * i, 2 * i + 1);
             let py = [sum(f.primary_lateral[lead]), sum(f.primary_lateral[trail])];
-            a[dof::TRUCK_LATERAL[i]] =
-                (-sum(f.secondary_lateral[i]) + py[0] + py[1]) / p.truck_mass;
-            a[dof::TRUCK_YAW[i]] = (-diff(f.secondary_longitudinal[i]) * ds
+            g[dof::TRUCK_LATERAL[i]] = -sum(f.secondary_lateral[i]) + py[0] + py[1];
+            g[dof::TRUCK_YAW[i]] = -diff(f.secondary_longitudinal[i]) * ds
                 + diff(f.primary_longitudinal[lead]) * dp
                 + diff(f.primary_longitudinal[trail]) * dp
                 + py[0] * b
-                - py[1] * b)
-                / p.truck_yaw_inertia;
+                - py[1] * b;
         }
         for j in 0..4 {
-            a[dof::WHEELSET_LATERAL[j]] =
-                (-sum(f.primary_lateral[j]) + sum(f.wheel_rail[j])) / p.wheelset_mass;
-            a[dof::WHEELSET_YAW[j]] =
-                -diff(f.primary_longitudinal[j]) * dp / p.wheelset_yaw_inertia;
+            g[dof::WHEELSET_LATERAL[j]] = -sum(f.primary_lateral[j]) + sum(f.wheel_rail[j]);
+            g[dof::WHEELSET_YAW[j]] = -diff(f.primary_longitudinal[j]) * dp;
         }
-        a
+        core::array::from_fn(|i| g[i] * self.inverse_mass[i])
     }
 
     /// `ẋ = [velocities, accelerations]` for the RK4 stages.

@@ -1,5 +1,5 @@
 //! The 15-DOF lateral model of a CRH3 car (thesis 5.3.1, eqs 5.28–5.78, Tables 5.3–5.4;
-//! `SPEC.md` §5 with its **[fix]**es) as a pure RK4 step function.
+//! `SPEC.md` §5 with its **\[fix\]**es) as a pure RK4 step function.
 //!
 //! Degrees of freedom (index in [`LateralState`], see [`dof`]): car body `y_c, φ_c, θ_c`
 //! (lateral, yaw, roll); trucks `y_t1, φ_t1, y_t2, φ_t2`; wheelsets `y_wj, φ_wj`, j = 1..4

@@ -1,5 +1,5 @@
 //! Parameters of the 15-DOF lateral vehicle (thesis Table 5.4 in SI, plus the `SPEC.md` §5
-//! **[choice]** values the thesis does not give).
+//! **\[choice\]** values the thesis does not give).
 
 use serde::{Deserialize, Serialize};
 
@@ -7,7 +7,7 @@ use crate::validate::{self, ParamError};
 
 /// CRH3 car-body, truck and wheelset parameters, SI (thesis Table 5.4; `SPEC.md` §5).
 ///
-/// `Default` is the thesis CRH3 set with the §5 **[choice]** values `k_ty = 5e7 N/m`,
+/// `Default` is the thesis CRH3 set with the §5 **\[choice\]** values `k_ty = 5e7 N/m`,
 /// `k_sz = 4e5 N/m`, `c_sz = 2e4 N·s/m`. Stiffnesses and dampings are per spring/damper (one per
 /// side of a truck, or per side of a wheelset, or per wheel for `k_ty`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -55,11 +55,11 @@ pub struct LateralParams {
     pub secondary_lateral_damping: f64,
     /// Yaw damper `c_sx`, N·s/m.
     pub yaw_damping: f64,
-    /// Lateral wheel–rail stiffness `k_ty` per wheel, N/m (**[choice]**, not in the thesis).
+    /// Lateral wheel–rail stiffness `k_ty` per wheel, N/m (**\[choice\]**, not in the thesis).
     pub wheel_rail_stiffness: f64,
-    /// Secondary vertical stiffness `k_sz` (roll), N/m (**[choice]**).
+    /// Secondary vertical stiffness `k_sz` (roll), N/m (**\[choice\]**).
     pub secondary_vertical_stiffness: f64,
-    /// Secondary vertical damping `c_sz` (roll), N·s/m (**[choice]**).
+    /// Secondary vertical damping `c_sz` (roll), N·s/m (**\[choice\]**).
     pub secondary_vertical_damping: f64,
 }
 
