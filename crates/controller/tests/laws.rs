@@ -104,7 +104,7 @@ impl Signals {
 proptest! {
     // Seeded: the same cases on every run (override with PROPTEST_RNG_SEED to explore).
     #![proptest_config(ProptestConfig {
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x6d72_7472_6169_6e),
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x006d_7274_7261_696e),
         cases: 256,
         ..ProptestConfig::default()
     })]
