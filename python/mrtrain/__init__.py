@@ -2,28 +2,47 @@
 
 The damper model of the thesis (current-frequency-amplitude dependent viscoelastic-plastic
 model, Table 4.2 parameters for the CRH3 type-C damper), its inverse and the semi-active
-helpers. Every quantity is in SI units (m, m/s, m/s², N, A, s, Hz, J). Array functions take
+helpers; the semi-active controller with every control law (``Controller``); ride comfort
+(ISO 2631-1 / EN 12299 Wd and Wb weightings, UIC 513 N_MV, continuous comfort, Sperling Wz).
+Every quantity is in SI units (m, m/s, m/s², N, A, s, Hz, J). Array functions take
 NumPy arrays or sequences of real numbers, return float64 arrays, release the GIL while they
 run and raise ``ValueError``/``TypeError`` naming the offending argument.
 
-Modules still to come slot in beside this one: ``mrtrain.validate`` (thesis figures).
+Still to come, beside this module: the vehicle simulators (quarter car, 15-DOF) in
+``_native`` and ``mrtrain.validate`` (``python -m mrtrain.validate``, the thesis figures).
 """
 
 from enum import IntEnum
 
 from . import _native
 from ._native import (
+    Command,
+    ComfortIndex,
+    ContinuousComfort,
+    Controller,
+    ControllerRun,
     Damper,
     DamperParams,
     HysteresisLoop,
+    LateralComfort,
+    SperlingIndex,
+    continuous_comfort,
     estimate_velocity_amplitude,
     hysteresis_loop,
     internal_state_from_force,
     inverse_current,
     is_dissipative,
+    lateral_comfort,
+    n_mv,
     passive_off_force,
+    sample_rate_from_time,
     simulate_damper,
+    sperling,
     velocity_amplitude,
+    weight,
+    weighting_magnitude,
+    welch_psd,
+    window_rms,
 )
 
 __version__: str = _native.__version__
@@ -42,17 +61,47 @@ class Saturation(IntEnum):
     NO_AUTHORITY = _native.SATURATION_NO_AUTHORITY
 
 
+class DamperMode(IntEnum):
+    """How the controller controlled a damper in a tick (``Command.mode``, ``ControllerRun.mode``)."""
+
+    #: Normal control, internal state from the force sensor.
+    FORCE_FEEDBACK = _native.MODE_FORCE_FEEDBACK
+    #: Normal control, internal state from the model-based observer (no force sensor configured).
+    OBSERVER = _native.MODE_OBSERVER
+    #: The force signal is faulted; the observer took over.
+    OBSERVER_TAKEOVER = _native.MODE_OBSERVER_TAKEOVER
+    #: A needed signal (or dt) is faulted: the safe current is applied.
+    SAFE_CURRENT = _native.MODE_SAFE_CURRENT
+
+
 __all__ = [
+    "Command",
+    "ComfortIndex",
+    "ContinuousComfort",
+    "Controller",
+    "ControllerRun",
     "Damper",
+    "DamperMode",
     "DamperParams",
     "HysteresisLoop",
+    "LateralComfort",
     "Saturation",
+    "SperlingIndex",
+    "continuous_comfort",
     "estimate_velocity_amplitude",
     "hysteresis_loop",
     "internal_state_from_force",
     "inverse_current",
     "is_dissipative",
+    "lateral_comfort",
+    "n_mv",
     "passive_off_force",
+    "sample_rate_from_time",
     "simulate_damper",
+    "sperling",
     "velocity_amplitude",
+    "weight",
+    "weighting_magnitude",
+    "welch_psd",
+    "window_rms",
 ]

@@ -1,6 +1,6 @@
 # Type stubs of the Rust extension `mrtrain._native` (crates/pybind), written by hand and
 # checked against the runtime signatures by python/tests/test_stubs.py. SI units throughout.
-from typing import Final, Mapping, Optional, Sequence, SupportsFloat, Tuple, Union
+from typing import Final, Mapping, Optional, SupportsFloat, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -15,6 +15,10 @@ SATURATION_NONE: Final[int]
 SATURATION_AT_ZERO_CURRENT: Final[int]
 SATURATION_AT_MAX_CURRENT: Final[int]
 SATURATION_NO_AUTHORITY: Final[int]
+MODE_FORCE_FEEDBACK: Final[int]
+MODE_OBSERVER: Final[int]
+MODE_OBSERVER_TAKEOVER: Final[int]
+MODE_SAFE_CURRENT: Final[int]
 
 class DamperParams:
     """VEP damper parameters (thesis Table 4.2 in SI); omitted keywords keep the CRH3 defaults."""
@@ -117,15 +121,13 @@ class HysteresisLoop:
     def dissipated_energy(self) -> float: ...
 
 def simulate_damper(
-    displacement: Union[npt.ArrayLike, Sequence[float]],
+    displacement: npt.ArrayLike,
     dt: float,
     current: _Real,
     velocity_amplitude: Optional[_Real] = None,
     params: Optional[DamperParams] = None,
 ) -> _Float1d: ...
-def estimate_velocity_amplitude(
-    displacement: Union[npt.ArrayLike, Sequence[float]], dt: float
-) -> _Float1d: ...
+def estimate_velocity_amplitude(displacement: npt.ArrayLike, dt: float) -> _Float1d: ...
 def hysteresis_loop(
     frequency: float,
     amplitude: float,
@@ -154,3 +156,216 @@ def internal_state_from_force(
     force_rate: _Real,
     params: Optional[DamperParams] = None,
 ) -> Tuple[_Float1d, _Float1d]: ...
+
+# --- ride comfort (crates/ride-comfort) ---------------------------------------------------------
+
+class ComfortIndex:
+    """UIC 513 / EN 12299 N_MV of a 3-axis record (a_P95 in m/s²)."""
+
+    @property
+    def n_mv(self) -> float: ...
+    @property
+    def a_xp95(self) -> float: ...
+    @property
+    def a_yp95(self) -> float: ...
+    @property
+    def a_zp95(self) -> float: ...
+    @property
+    def windows(self) -> int: ...
+    @property
+    def rating(self) -> str: ...
+
+class LateralComfort:
+    """Lateral comfort 6 a_YP95 (thesis eq 3.2), a_YP95 in m/s²."""
+
+    @property
+    def n_y(self) -> float: ...
+    @property
+    def a_yp95(self) -> float: ...
+    @property
+    def windows(self) -> int: ...
+    @property
+    def rating(self) -> str: ...
+
+class ContinuousComfort:
+    """Continuous comfort C_c(t) (m/s²) at times t (s), with its max, mean and 95th percentile."""
+
+    @property
+    def values(self) -> _Float1d: ...
+    @property
+    def t(self) -> _Float1d: ...
+    @property
+    def max(self) -> float: ...
+    @property
+    def mean(self) -> float: ...
+    @property
+    def p95(self) -> float: ...
+
+class SperlingIndex:
+    """Sperling ride index Wz."""
+
+    @property
+    def wz(self) -> float: ...
+    @property
+    def direction(self) -> str: ...
+    @property
+    def weighted_mean_square(self) -> float: ...
+    @property
+    def segments(self) -> int: ...
+    @property
+    def df(self) -> float: ...
+
+def weight(a: npt.ArrayLike, fs: float, weighting: str = "Wd") -> _Float1d: ...
+def weighting_magnitude(
+    frequency: _Real, weighting: str = "Wd", fs: Optional[float] = None
+) -> _Float1d: ...
+def window_rms(a: npt.ArrayLike, fs: float, weighting: str = "Wd") -> _Float1d: ...
+def n_mv(ax: npt.ArrayLike, ay: npt.ArrayLike, az: npt.ArrayLike, fs: float) -> ComfortIndex: ...
+def lateral_comfort(ay: npt.ArrayLike, fs: float) -> LateralComfort: ...
+def continuous_comfort(
+    a: npt.ArrayLike, fs: float, weighting: str = "Wd"
+) -> ContinuousComfort: ...
+def sperling(a: npt.ArrayLike, fs: float, direction: str = "lateral") -> SperlingIndex: ...
+def welch_psd(
+    a: npt.ArrayLike, fs: float, segment_length: int
+) -> Tuple[_Float1d, _Float1d]: ...
+def sample_rate_from_time(t: npt.ArrayLike) -> float: ...
+
+# --- semi-active control (crates/controller) ----------------------------------------------------
+
+class Command:
+    """The command of one tick: current (A), forces (N), codes and the controller's estimates."""
+
+    @property
+    def current(self) -> float: ...
+    @property
+    def requested_current(self) -> float: ...
+    @property
+    def desired_force(self) -> float: ...
+    @property
+    def achieved_force(self) -> float: ...
+    @property
+    def clipped(self) -> bool: ...
+    @property
+    def saturation(self) -> int: ...
+    @property
+    def mode(self) -> int: ...
+    @property
+    def faulted(self) -> bool: ...
+    @property
+    def relative_velocity(self) -> float: ...
+    @property
+    def velocity_amplitude(self) -> float: ...
+    @property
+    def internal_velocity(self) -> float: ...
+
+class ControllerRun:
+    """Per-tick arrays of a run (the fields of Command) and the damper force fed back (N)."""
+
+    @property
+    def current(self) -> _Float1d: ...
+    @property
+    def requested_current(self) -> _Float1d: ...
+    @property
+    def desired_force(self) -> _Float1d: ...
+    @property
+    def achieved_force(self) -> _Float1d: ...
+    @property
+    def clipped(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def saturation(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def mode(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def faulted(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def relative_velocity(self) -> _Float1d: ...
+    @property
+    def velocity_amplitude(self) -> _Float1d: ...
+    @property
+    def internal_velocity(self) -> _Float1d: ...
+    @property
+    def force(self) -> _Float1d: ...
+
+class Controller:
+    """A semi-active controller for one MR damper (law + gains, inverse model, fail-safe)."""
+
+    def __init__(self) -> None: ...
+    @staticmethod
+    def passive_off(*, params: Optional[DamperParams] = None) -> Controller: ...
+    @staticmethod
+    def passive_on(
+        *, current: Optional[float] = None, params: Optional[DamperParams] = None
+    ) -> Controller: ...
+    @staticmethod
+    def viscous(
+        *, damping: Optional[float] = None, params: Optional[DamperParams] = None
+    ) -> Controller: ...
+    @staticmethod
+    def skyhook(
+        *, damping: Optional[float] = None, params: Optional[DamperParams] = None
+    ) -> Controller: ...
+    @staticmethod
+    def on_off_skyhook(
+        *, on_current: Optional[float] = None, params: Optional[DamperParams] = None
+    ) -> Controller: ...
+    @staticmethod
+    def groundhook(
+        *, damping: Optional[float] = None, params: Optional[DamperParams] = None
+    ) -> Controller: ...
+    @staticmethod
+    def nsv(
+        *,
+        stiffness: Optional[float] = None,
+        damping: Optional[float] = None,
+        params: Optional[DamperParams] = None,
+    ) -> Controller: ...
+    @staticmethod
+    def nsf(
+        *,
+        stiffness: Optional[float] = None,
+        friction: Optional[float] = None,
+        params: Optional[DamperParams] = None,
+    ) -> Controller: ...
+    @staticmethod
+    def add(
+        *, on_current: Optional[float] = None, params: Optional[DamperParams] = None
+    ) -> Controller: ...
+    @staticmethod
+    def from_toml(text: str) -> Controller: ...
+    def to_toml(self) -> str: ...
+    @property
+    def law(self) -> str: ...
+    @property
+    def gains(self) -> dict[str, float]: ...
+    @property
+    def params(self) -> DamperParams: ...
+    def reset(self) -> None: ...
+    def tick(
+        self,
+        dt: float,
+        displacement: Optional[float] = None,
+        force: Optional[float] = None,
+        body_velocity: Optional[float] = None,
+        body_acceleration: Optional[float] = None,
+        bogie_velocity: Optional[float] = None,
+    ) -> Command: ...
+    def run(
+        self,
+        dt: float,
+        displacement: npt.ArrayLike,
+        force: Optional[_Real] = None,
+        body_velocity: Optional[_Real] = None,
+        body_acceleration: Optional[_Real] = None,
+        bogie_velocity: Optional[_Real] = None,
+    ) -> ControllerRun: ...
+    def run_damper(
+        self,
+        dt: float,
+        displacement: npt.ArrayLike,
+        body_velocity: Optional[_Real] = None,
+        body_acceleration: Optional[_Real] = None,
+        bogie_velocity: Optional[_Real] = None,
+        velocity_amplitude: Optional[_Real] = None,
+        params: Optional[DamperParams] = None,
+    ) -> ControllerRun: ...

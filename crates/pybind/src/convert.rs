@@ -5,9 +5,12 @@
 //! Complex, string, object and datetime data are refused with `TypeError`; a wrong number of
 //! dimensions, mismatched lengths and non-finite samples with `ValueError`.
 
-use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
+
+/// Two output arrays (element types `A`, `B`), returned to Python as a tuple.
+pub type ArrayPair<'py, A, B> = (Bound<'py, PyArray1<A>>, Bound<'py, PyArray1<B>>);
 
 /// A real-valued argument: one number for every sample, or one value per sample.
 #[derive(Clone, Debug, PartialEq)]

@@ -5,7 +5,7 @@
 //! argument), then runs with the GIL released (`Python::detach`): other Python threads run while a
 //! long record is simulated, and no NumPy buffer is read while Python code could write to it.
 
-use crate::convert::{Samples, common_length, require_positive};
+use crate::convert::{ArrayPair, Samples, common_length, require_positive};
 use crate::signals::velocity_amplitude_of_record;
 use mr_model::{
     DamperInput, DamperState, Saturation, SinusoidTest, SinusoidTestError, StepError, VepParams,
@@ -432,9 +432,6 @@ pub fn hysteresis_loop<'py>(
     })
 }
 
-/// Two output arrays (element types `A`, `B`), returned to Python as a tuple.
-type ArrayPair<'py, A, B> = (Bound<'py, PyArray1<A>>, Bound<'py, PyArray1<B>>);
-
 /// `saturation` code: the force is achievable and realised exactly.
 pub const SATURATION_NONE: u8 = 0;
 /// `saturation` code: the force lies beyond the passive-off force; 0 A.
@@ -444,7 +441,8 @@ pub const SATURATION_AT_MAX_CURRENT: u8 = 2;
 /// `saturation` code: `ẏ = 0`, the current has no influence on the force; 0 A.
 pub const SATURATION_NO_AUTHORITY: u8 = 3;
 
-fn saturation_code(saturation: Saturation) -> u8 {
+/// The Python `Saturation` code of the model's saturation.
+pub fn saturation_code(saturation: Saturation) -> u8 {
     match saturation {
         Saturation::None => SATURATION_NONE,
         Saturation::AtZeroCurrent => SATURATION_AT_ZERO_CURRENT,

@@ -5,9 +5,12 @@
 //! in and out, SI units, the GIL released around every loop over samples, and every bad input a
 //! `ValueError`/`TypeError` naming the argument (never a Rust panic).
 //!
-//! One module per bound crate: [`damper`] (mr-model). The conversions shared by all of them live
+//! One module per bound crate: [`damper`] (mr-model), [`comfort`] (ride-comfort),
+//! [`control`] (controller). The conversions shared by all of them live
 //! in [`convert`].
 
+pub mod comfort;
+pub mod control;
 pub mod convert;
 pub mod damper;
 pub mod signals;
@@ -29,6 +32,26 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(damper::is_dissipative, m)?)?;
     m.add_function(wrap_pyfunction!(damper::velocity_amplitude, m)?)?;
     m.add_function(wrap_pyfunction!(damper::internal_state_from_force, m)?)?;
+    m.add_class::<comfort::ComfortIndex>()?;
+    m.add_class::<comfort::LateralComfort>()?;
+    m.add_class::<comfort::ContinuousComfort>()?;
+    m.add_class::<comfort::SperlingIndex>()?;
+    m.add_function(wrap_pyfunction!(comfort::weight, m)?)?;
+    m.add_function(wrap_pyfunction!(comfort::weighting_magnitude, m)?)?;
+    m.add_function(wrap_pyfunction!(comfort::window_rms, m)?)?;
+    m.add_function(wrap_pyfunction!(comfort::n_mv, m)?)?;
+    m.add_function(wrap_pyfunction!(comfort::lateral_comfort, m)?)?;
+    m.add_function(wrap_pyfunction!(comfort::continuous_comfort, m)?)?;
+    m.add_function(wrap_pyfunction!(comfort::sperling, m)?)?;
+    m.add_function(wrap_pyfunction!(comfort::welch_psd, m)?)?;
+    m.add_function(wrap_pyfunction!(comfort::sample_rate_from_time, m)?)?;
+    m.add_class::<control::Controller>()?;
+    m.add_class::<control::Command>()?;
+    m.add_class::<control::ControllerRun>()?;
+    m.add("MODE_FORCE_FEEDBACK", control::MODE_FORCE_FEEDBACK)?;
+    m.add("MODE_OBSERVER", control::MODE_OBSERVER)?;
+    m.add("MODE_OBSERVER_TAKEOVER", control::MODE_OBSERVER_TAKEOVER)?;
+    m.add("MODE_SAFE_CURRENT", control::MODE_SAFE_CURRENT)?;
     m.add("SATURATION_NONE", damper::SATURATION_NONE)?;
     m.add("SATURATION_AT_ZERO_CURRENT", damper::SATURATION_AT_ZERO_CURRENT)?;
     m.add("SATURATION_AT_MAX_CURRENT", damper::SATURATION_AT_MAX_CURRENT)?;
