@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 mod comfort;
 mod damper;
+mod vehicle_runs;
 
 /// Semi-active MR-damper suspensions for high-speed trains (after the CRH3 thesis).
 #[derive(Parser, Debug)]
@@ -22,6 +23,13 @@ enum Command {
     /// Ride comfort of an acceleration record (CSV): UIC 513 / EN 12299 N_MV with its rating,
     /// continuous comfort C_c statistics and Sperling Wz.
     Comfort(comfort::ComfortArgs),
+    /// The main job: passive vs MR suspensions on the CRH3 15-DOF vehicle (thesis Tables
+    /// 5.5/5.6), in parallel; writes CSV, MCAP and a summary to `mrtrain-out/`.
+    Compare(vehicle_runs::CompareArgs),
+    /// One 15-DOF run from a TOML config and/or flags.
+    Simulate(vehicle_runs::SimulateArgs),
+    /// The quarter car of thesis §5.2 under a 10 mm, 2 Hz track: a law against passive.
+    QuarterCar(vehicle_runs::QuarterCarArgs),
 }
 
 /// A user-facing failure: printed as `error: …`, exit code 2 (bad input) or 1 (failed run).
@@ -55,6 +63,9 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Damper(command) => damper::run(command),
+        Command::Compare(args) => vehicle_runs::compare(args),
+        Command::Simulate(args) => vehicle_runs::simulate_command(args),
+        Command::QuarterCar(args) => vehicle_runs::quarter_car(args),
         Command::Comfort(args) => comfort::run(args),
     };
     match result {

@@ -3,5 +3,7 @@
 pub mod lateral;
 pub mod quarter_car;
 pub mod rk4;
+pub mod signal;
+pub mod simulation;
 pub mod track;
 pub mod validate;

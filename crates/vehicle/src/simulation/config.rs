@@ -1,0 +1,266 @@
+//! Configuration of a 15-DOF closed-loop run, validated with errors naming the field.
+
+use controller::{ConfigError, ControllerConfig, LawConfig, NsfGains, NsvGains, PassiveOnGains};
+use mr_model::{ParamError as DamperParamError, VepParams};
+use serde::{Deserialize, Serialize};
+
+use crate::lateral::LateralParams;
+use crate::track::{TrackConfig, TrackError};
+use crate::validate::ParamError;
+
+/// The lateral secondary dampers of a run.
+///
+/// In TOML: `[suspension] kind = "hydraulic"`, or `kind = "mr"` with a `[suspension.controller]`
+/// table (the controller crate's config: `law`, `sensing`, `fail_safe`, `current_dynamics`,
+/// `damper` — the controller's damper model), or `kind = "active"` with `law`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[allow(clippy::large_enum_variant)] // a configuration, built once per run: no boxing needed
+pub enum Suspension {
+    /// The CRH3 passive hydraulic dampers `c_sy` (thesis System A).
+    Hydraulic {},
+    /// Four MR dampers (`c_sy = 0`) commanded by the semi-active controller.
+    Mr {
+        /// Control law, gains, sensing, fail-safe and current dynamics.
+        #[serde(default)]
+        controller: ControllerConfig<f64>,
+    },
+    /// Four ideal force actuators (`c_sy = 0`) realising a force law's unclipped force at every
+    /// RK4 stage: the fully active reference.
+    Active {
+        /// A force law (skyhook, NSV, NSF, viscous, groundhook).
+        law: LawConfig<f64>,
+    },
+}
+
+impl Default for Suspension {
+    fn default() -> Self {
+        Suspension::Hydraulic {}
+    }
+}
+
+impl Suspension {
+    /// The named suspensions of the CLI and the Python API: `passive` (hydraulic),
+    /// `passive-off`, `passive-on` (2 A), `clipped-nsv` (−15 kN/m, 10 kN·s/m), `nsf` (−15 kN/m,
+    /// 500 N) — the thesis's vehicle settings — and `skyhook`, `on-off-skyhook`, `groundhook`,
+    /// `add`, `viscous` with the controller crate's default gains; `active-nsv`, `active-nsf`
+    /// and `active-skyhook` are the unclipped references.
+    pub fn preset(name: &str) -> Option<Suspension> {
+        let mr =
+            |law| Suspension::Mr { controller: ControllerConfig { law, ..Default::default() } };
+        Some(match name {
+            "passive" | "hydraulic" => Suspension::Hydraulic {},
+            "passive-off" => mr(LawConfig::PassiveOff),
+            "passive-on" => mr(LawConfig::PassiveOn(PassiveOnGains::default())),
+            "clipped-nsv" | "nsv" => mr(LawConfig::Nsv(NsvGains::default())),
+            "nsf" => mr(LawConfig::Nsf(NsfGains::default())),
+            "skyhook" => mr(LawConfig::Skyhook(Default::default())),
+            "on-off-skyhook" => mr(LawConfig::OnOffSkyhook(Default::default())),
+            "groundhook" => mr(LawConfig::Groundhook(Default::default())),
+            "add" => mr(LawConfig::Add(Default::default())),
+            "viscous" => mr(LawConfig::Viscous(Default::default())),
+            "active-nsv" => Suspension::Active { law: LawConfig::Nsv(NsvGains::default()) },
+            "active-nsf" => Suspension::Active { law: LawConfig::Nsf(NsfGains::default()) },
+            "active-skyhook" => Suspension::Active { law: LawConfig::Skyhook(Default::default()) },
+            _ => return None,
+        })
+    }
+
+    /// The preset names accepted by [`Suspension::preset`].
+    pub const PRESETS: [&'static str; 13] = [
+        "passive",
+        "passive-off",
+        "passive-on",
+        "clipped-nsv",
+        "nsf",
+        "skyhook",
+        "on-off-skyhook",
+        "groundhook",
+        "add",
+        "viscous",
+        "active-nsv",
+        "active-nsf",
+        "active-skyhook",
+    ];
+}
+
+/// Seeded Gaussian noise added to the sampled sensor signals (standard deviations; 0 = off).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensorNoise {
+    /// Seed of the noise generator (independent of the track's).
+    pub seed: u64,
+    /// LVDT displacement noise, m.
+    pub displacement_m: f64,
+    /// Strain-gauge force noise, N.
+    pub force_n: f64,
+    /// Body/bogie velocity noise, m/s.
+    pub velocity_m_s: f64,
+    /// Body acceleration noise, m/s².
+    pub acceleration_m_s2: f64,
+}
+
+/// A 15-DOF closed-loop run: vehicle, dampers, track, speed, time grid, sensors.
+///
+/// `Default` is the thesis's run: CRH3, passive hydraulic dampers, 300 km/h, 30 s, 1 ms RK4,
+/// controller at 1 kHz, German low-interference track with seed 1.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimulationConfig {
+    /// Vehicle parameters (Table 5.4 + SPEC §5 choices).
+    pub vehicle: LateralParams,
+    /// The MR dampers' model in the plant (Table 4.2); the controller has its own copy
+    /// (`suspension.controller.damper`), so model mismatch can be studied.
+    pub damper: VepParams<f64>,
+    /// Which lateral dampers are fitted and how they are driven.
+    pub suspension: Suspension,
+    /// Track input.
+    pub track: TrackConfig,
+    /// Running speed, m/s.
+    pub speed_m_s: f64,
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Plant (RK4) step, s.
+    pub dt_s: f64,
+    /// Controller period, s: an integer multiple of `dt_s`.
+    pub control_period_s: f64,
+    /// Sensor noise (off by default).
+    pub sensor_noise: SensorNoise,
+}
+
+impl Default for SimulationConfig {
+    fn default() -> Self {
+        Self {
+            vehicle: LateralParams::default(),
+            damper: VepParams::default(),
+            suspension: Suspension::default(),
+            track: TrackConfig::default(),
+            speed_m_s: 300.0 / 3.6,
+            duration_s: 30.0,
+            dt_s: 1e-3,
+            control_period_s: 1e-3,
+            sensor_noise: SensorNoise::default(),
+        }
+    }
+}
+
+/// Why a run could not be set up or carried out. Every variant names what was wrong.
+#[derive(Debug)]
+pub enum SimulationError {
+    /// A run field (`speed_m_s`, `duration_s`, …) is out of range.
+    Invalid {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        requirement: &'static str,
+    },
+    /// The vehicle or quarter-car parameters.
+    Plant(ParamError),
+    /// The plant's damper model parameters (`damper.*`).
+    Damper(DamperParamError),
+    /// The controller configuration (`suspension.controller.*`).
+    Controller(ConfigError),
+    /// The active suspension's law is not a force law.
+    NotAForceLaw,
+    /// The track could not be configured, generated or read.
+    Track(TrackError),
+    /// The external controller (hardware in the loop) failed.
+    External(String),
+}
+
+impl core::fmt::Display for SimulationError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Invalid { field, value, requirement } => {
+                write!(f, "simulation `{field}` = {value} must be {requirement}")
+            }
+            Self::Plant(e) => write!(f, "{e}"),
+            Self::Damper(e) => write!(f, "{e}"),
+            Self::Controller(e) => write!(f, "suspension.controller: {e}"),
+            Self::NotAForceLaw => write!(
+                f,
+                "suspension.law: an active suspension needs a force law (viscous, skyhook, \
+                 groundhook, nsv, nsf), not a current law"
+            ),
+            Self::Track(e) => write!(f, "track: {e}"),
+            Self::External(e) => write!(f, "external controller: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for SimulationError {}
+
+impl SimulationError {
+    pub(crate) fn invalid(field: &'static str, value: f64, requirement: &'static str) -> Self {
+        Self::Invalid { field, value, requirement }
+    }
+}
+
+/// Checks a time grid (`duration`, `dt`, control period an integer multiple of `dt`) and
+/// returns `(steps, steps per control tick)`.
+pub(crate) fn time_grid(
+    duration_s: f64,
+    dt_s: f64,
+    control_period_s: f64,
+) -> Result<(usize, usize), SimulationError> {
+    if !(dt_s.is_finite() && dt_s > 0.0 && dt_s <= 0.01) {
+        return Err(SimulationError::invalid("dt_s", dt_s, "finite, > 0 and <= 0.01 s"));
+    }
+    if !(duration_s.is_finite() && duration_s >= dt_s && duration_s <= 1.0e5) {
+        return Err(SimulationError::invalid(
+            "duration_s",
+            duration_s,
+            "finite, >= dt_s, <= 1e5 s",
+        ));
+    }
+    let ratio = control_period_s / dt_s;
+    if !(control_period_s.is_finite()
+        && ratio >= 1.0 - 1e-9
+        && (ratio - ratio.round()).abs() < 1e-6)
+    {
+        return Err(SimulationError::invalid(
+            "control_period_s",
+            control_period_s,
+            "an integer multiple (>= 1) of dt_s",
+        ));
+    }
+    Ok(((duration_s / dt_s).round() as usize, ratio.round() as usize))
+}
+
+impl SimulationConfig {
+    /// Validates every section; returns `(steps, steps per control tick)`.
+    pub fn validate(&self) -> Result<(usize, usize), SimulationError> {
+        if !(self.speed_m_s.is_finite() && self.speed_m_s > 0.0) {
+            return Err(SimulationError::invalid("speed_m_s", self.speed_m_s, "finite and > 0"));
+        }
+        let grid = time_grid(self.duration_s, self.dt_s, self.control_period_s)?;
+        self.vehicle.validate().map_err(SimulationError::Plant)?;
+        self.damper.validate().map_err(SimulationError::Damper)?;
+        self.track.validate().map_err(SimulationError::Track)?;
+        match &self.suspension {
+            Suspension::Hydraulic {} => {}
+            Suspension::Mr { controller } => {
+                controller.validate().map_err(SimulationError::Controller)?
+            }
+            Suspension::Active { law } => {
+                if law.ideal_force(&Default::default()).is_none() {
+                    return Err(SimulationError::NotAForceLaw);
+                }
+            }
+        }
+        let noise = &self.sensor_noise;
+        for (field, value) in [
+            ("sensor_noise.displacement_m", noise.displacement_m),
+            ("sensor_noise.force_n", noise.force_n),
+            ("sensor_noise.velocity_m_s", noise.velocity_m_s),
+            ("sensor_noise.acceleration_m_s2", noise.acceleration_m_s2),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(SimulationError::invalid(field, value, "finite and >= 0"));
+            }
+        }
+        Ok(grid)
+    }
+}

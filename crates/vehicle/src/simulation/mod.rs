@@ -1,0 +1,25 @@
+//! Closed-loop simulation: the 15-DOF CRH3 vehicle (or the quarter car) on a track, with passive
+//! hydraulic dampers, MR dampers driven by the controller crate, or ideal actuators.
+//!
+//! One plant step (`dt`, RK4) per loop iteration; the controller runs every
+//! `control_period / dt` steps and its currents are held in between (zero-order hold). Each MR
+//! damper is the mr-model forward model with its own state, advanced after the plant step with the
+//! damper displacement at the step end and the held current; its force is held over the next
+//! plant step (explicit coupling, first order in `dt`; the convergence test bounds its error).
+//! Sensors are sampled from the plant at the control instants, with optional seeded noise.
+
+mod config;
+mod controller_port;
+mod output;
+mod quarter_car;
+mod record;
+mod run;
+mod summary;
+
+pub use config::{SensorNoise, SimulationConfig, SimulationError, Suspension};
+pub use controller_port::DamperController;
+pub use output::{write_csv, write_mcap};
+pub use quarter_car::{QuarterCarResult, QuarterCarSimulation, simulate_quarter_car};
+pub use record::{Column, Record};
+pub use run::{SimulationResult, simulate, simulate_on_track, simulate_with_controller};
+pub use summary::{FloorComfort, Summary};

@@ -1,0 +1,155 @@
+//! The time series of a run: one column per signal, preallocated, filled without reallocation.
+
+use crate::lateral::{DOFS, dof};
+
+/// Damper names in frame order (`f_ll, f_lr, f_tl, f_tr`).
+pub const DAMPER_NAMES: [&str; 4] = ["ll", "lr", "tl", "tr"];
+
+/// Number of columns: time, 15 positions, 15 accelerations, 2 floor points, 4 × 5 damper signals.
+pub(crate) const WIDTH: usize = 1 + DOFS + DOFS + 2 + 4 * DAMPER_SIGNALS.len();
+
+/// Per-damper signals in column order, with units.
+const DAMPER_SIGNALS: [(&str, &str); 5] = [
+    ("displacement", "m"),
+    ("velocity", "m/s"),
+    ("force", "N"),
+    ("current", "A"),
+    ("desired_force", "N"),
+];
+
+/// Column offsets inside a row.
+pub(crate) mod offset {
+    use super::DOFS;
+    /// Time.
+    pub const TIME: usize = 0;
+    /// First DOF position.
+    pub const POSITION: usize = 1;
+    /// First DOF acceleration.
+    pub const ACCELERATION: usize = 1 + DOFS;
+    /// Floor points over the leading / trailing truck centre.
+    pub const FLOOR: usize = 1 + 2 * DOFS;
+    /// First damper signal; damper d's signal s is at `DAMPER + 5 d + s`.
+    pub const DAMPER: usize = 3 + 2 * DOFS;
+}
+
+/// What a column holds: its name (`y_c`, `a_phi_c`, `floor_leading_ay`, `ll_force`, …), unit and
+/// the signal group (MCAP channel) it belongs to.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Column {
+    /// Column name, used in CSV headers, MCAP fields and the Python API.
+    pub name: String,
+    /// SI unit.
+    pub unit: &'static str,
+    /// Signal group: `time`, `carbody`, `trucks`, `wheelsets`, `floor` or `dampers`.
+    pub group: &'static str,
+}
+
+fn group_of(i: usize) -> &'static str {
+    if i <= dof::BODY_ROLL {
+        "carbody"
+    } else if i <= dof::TRUCK_YAW[1] {
+        "trucks"
+    } else {
+        "wheelsets"
+    }
+}
+
+fn is_angle(i: usize) -> bool {
+    dof::NAMES[i].starts_with("phi") || dof::NAMES[i].starts_with("theta")
+}
+
+/// The column layout of every 15-DOF record.
+pub fn columns() -> Vec<Column> {
+    let mut columns = vec![Column { name: "t".into(), unit: "s", group: "time" }];
+    for (i, name) in dof::NAMES.iter().enumerate() {
+        let unit = if is_angle(i) { "rad" } else { "m" };
+        columns.push(Column { name: (*name).into(), unit, group: group_of(i) });
+    }
+    for (i, name) in dof::NAMES.iter().enumerate() {
+        let unit = if is_angle(i) { "rad/s^2" } else { "m/s^2" };
+        columns.push(Column { name: format!("a_{name}"), unit, group: group_of(i) });
+    }
+    for point in ["floor_leading_ay", "floor_trailing_ay"] {
+        columns.push(Column { name: point.into(), unit: "m/s^2", group: "floor" });
+    }
+    for damper in DAMPER_NAMES {
+        for (signal, unit) in DAMPER_SIGNALS {
+            columns.push(Column { name: format!("{damper}_{signal}"), unit, group: "dampers" });
+        }
+    }
+    debug_assert_eq!(columns.len(), WIDTH);
+    columns
+}
+
+/// A run's time series: [`columns`] × samples.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Record {
+    columns: Vec<Column>,
+    data: Vec<Vec<f64>>,
+}
+
+impl Record {
+    /// An empty record with room for `samples` rows (no reallocation while filling).
+    pub(crate) fn with_capacity(samples: usize) -> Self {
+        Self { columns: columns(), data: (0..WIDTH).map(|_| Vec::with_capacity(samples)).collect() }
+    }
+
+    /// Appends one row.
+    #[inline]
+    pub(crate) fn push(&mut self, row: &[f64; WIDTH]) {
+        for (column, &value) in self.data.iter_mut().zip(row) {
+            column.push(value);
+        }
+    }
+
+    /// The column descriptions, in order.
+    pub fn columns(&self) -> &[Column] {
+        &self.columns
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.data[0].len()
+    }
+
+    /// Whether the record has no samples.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The samples of column `name`, if it exists.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.columns.iter().position(|c| c.name == name).map(|i| self.data[i].as_slice())
+    }
+
+    /// The samples of column `index` (in [`Record::columns`] order).
+    pub fn column_at(&self, index: usize) -> &[f64] {
+        &self.data[index]
+    }
+
+    /// Sample times, s.
+    pub fn time(&self) -> &[f64] {
+        &self.data[offset::TIME]
+    }
+
+    /// Acceleration of DOF `i` ([`dof`]), m/s² or rad/s².
+    pub fn acceleration(&self, i: usize) -> &[f64] {
+        &self.data[offset::ACCELERATION + i]
+    }
+
+    /// Position of DOF `i` ([`dof`]), m or rad.
+    pub fn position(&self, i: usize) -> &[f64] {
+        &self.data[offset::POSITION + i]
+    }
+
+    /// Lateral acceleration at the floor point over truck `truck` (0 leading, 1 trailing), m/s².
+    pub fn floor_acceleration(&self, truck: usize) -> &[f64] {
+        &self.data[offset::FLOOR + truck]
+    }
+
+    /// Damper `damper` (0..4 = ll, lr, tl, tr) signal `signal` (0 displacement m, 1 velocity
+    /// m/s, 2 force N, 3 current A, 4 desired force N).
+    pub fn damper(&self, damper: usize, signal: usize) -> &[f64] {
+        &self.data[offset::DAMPER + DAMPER_SIGNALS.len() * damper + signal]
+    }
+}

@@ -1,0 +1,92 @@
+//! Summary statistics of a run: RMS and peak accelerations (thesis Tables 5.5/5.6), damper
+//! effort, and ride comfort at the floor points over the truck centres.
+
+use ride_comfort::{Direction, lateral_comfort, sperling};
+use serde::Serialize;
+
+use super::Record;
+use crate::lateral::dof;
+use crate::signal::{max_abs, rms};
+
+/// Ride comfort at one floor point (lateral): UIC 513 / EN 12299 lateral part and Sperling.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FloorComfort {
+    /// `6 · a_YP95` (thesis eq 3.2), dimensionless.
+    pub n_y: f64,
+    /// 95th percentile of the 5 s Wd-weighted RMS, m/s².
+    pub a_yp95: f64,
+    /// Number of 5 s windows the percentile was taken over.
+    pub windows: usize,
+    /// Sperling ride index `Wz` (lateral weighting).
+    pub sperling_wz: f64,
+}
+
+/// What a run did, in the layout of the thesis's Tables 5.5 (car body) and 5.6 (trucks).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// RMS car-body lateral acceleration `ÿ_c`, m/s².
+    pub body_lateral_rms: f64,
+    /// RMS car-body yaw acceleration `φ̈_c`, rad/s².
+    pub body_yaw_rms: f64,
+    /// RMS car-body roll acceleration `θ̈_c`, rad/s².
+    pub body_roll_rms: f64,
+    /// Largest |ÿ_c|, m/s².
+    pub body_lateral_max: f64,
+    /// RMS truck lateral accelerations `ÿ_t1, ÿ_t2`, m/s².
+    pub truck_lateral_rms: [f64; 2],
+    /// RMS truck yaw accelerations `φ̈_t1, φ̈_t2`, rad/s².
+    pub truck_yaw_rms: [f64; 2],
+    /// RMS lateral acceleration at the floor points over the leading / trailing truck, m/s².
+    pub floor_lateral_rms: [f64; 2],
+    /// RMS damper force (ll, lr, tl, tr), N.
+    pub damper_force_rms: [f64; 4],
+    /// Mean coil current (ll, lr, tl, tr), A.
+    pub damper_current_mean: [f64; 4],
+    /// Fraction of control ticks in which a damper's demand was clipped (non-dissipative).
+    pub clipped_fraction: f64,
+    /// Ride comfort at the leading / trailing floor points; `None` when the record is too short
+    /// for a 5 s window (the reason is in `comfort_note`).
+    pub floor_comfort: Option<[FloorComfort; 2]>,
+    /// Why comfort indices are missing, if they are.
+    pub comfort_note: Option<String>,
+}
+
+impl Summary {
+    /// Statistics of `record` sampled every `dt` seconds.
+    pub fn of(record: &Record, dt: f64, clipped_fraction: f64) -> Self {
+        let fs = 1.0 / dt;
+        let comfort = (0..2)
+            .map(|truck| {
+                let a = record.floor_acceleration(truck);
+                let uic = lateral_comfort(a, fs)?;
+                let wz = sperling(a, fs, Direction::Lateral)?;
+                Ok(FloorComfort {
+                    n_y: uic.n_y,
+                    a_yp95: uic.a_yp95,
+                    windows: uic.windows,
+                    sperling_wz: wz.wz,
+                })
+            })
+            .collect::<Result<Vec<_>, ride_comfort::ComfortError>>();
+        let (floor_comfort, comfort_note) = match comfort {
+            Ok(c) => (Some([c[0].clone(), c[1].clone()]), None),
+            Err(e) => (None, Some(e.to_string())),
+        };
+        let mean =
+            |x: &[f64]| if x.is_empty() { 0.0 } else { x.iter().sum::<f64>() / x.len() as f64 };
+        Self {
+            body_lateral_rms: rms(record.acceleration(dof::BODY_LATERAL)),
+            body_yaw_rms: rms(record.acceleration(dof::BODY_YAW)),
+            body_roll_rms: rms(record.acceleration(dof::BODY_ROLL)),
+            body_lateral_max: max_abs(record.acceleration(dof::BODY_LATERAL)),
+            truck_lateral_rms: dof::TRUCK_LATERAL.map(|i| rms(record.acceleration(i))),
+            truck_yaw_rms: dof::TRUCK_YAW.map(|i| rms(record.acceleration(i))),
+            floor_lateral_rms: [0, 1].map(|t| rms(record.floor_acceleration(t))),
+            damper_force_rms: core::array::from_fn(|d| rms(record.damper(d, 2))),
+            damper_current_mean: core::array::from_fn(|d| mean(record.damper(d, 3))),
+            clipped_fraction,
+            floor_comfort,
+            comfort_note,
+        }
+    }
+}
