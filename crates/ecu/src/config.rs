@@ -1,0 +1,245 @@
+//! The ECU configuration (TOML), its defaults and its start-up validation.
+//!
+//! ```toml
+//! [timing]
+//! period = 0.001          # s, the control period (1 kHz)
+//! lock_step = false       # tick on each sensor frame instead of the wall clock (HIL)
+//! duration = 60.0         # s, stop after this long (absent: run until SIGINT/SIGTERM)
+//! watchdog = 0.1          # s, a loop stalled this long raises a FATAL event
+//!
+//! [link]
+//! transport = "udp"       # or "stdio": frames on stdin, commands on stdout
+//! bind = "127.0.0.1:9000"
+//! peer = "127.0.0.1:9001" # absent: reply to the sender of the last good frame
+//! timeout = 0.01          # s without a good frame → every damper to the safe current
+//! recovery_frames = 10    # consecutive good frames that clear a link fault
+//! gap_tolerance = 0       # lost frames tolerated per gap without a fault
+//!
+//! [log]
+//! path = "ecu.mcap"       # absent: no log
+//! queue = 8192            # records buffered between the loop and the logging thread
+//!
+//! [controller]            # controller::ControllerConfig (law, damper, sensing, fail_safe …)
+//! ```
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+/// Loop timing.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TimingConfig {
+    /// Control period `Δt`, s (default 1 ms: 1 kHz as the thesis's controller); also the `dt` the
+    /// controller is given per frame.
+    pub period: f64,
+    /// Lock-step: tick when a sensor frame arrives (or the link timeout expires) instead of on the
+    /// wall clock, so a simulator may run faster than real time (default false).
+    pub lock_step: bool,
+    /// Run time, s; `None` (default) runs until SIGINT/SIGTERM (or end of stdin).
+    pub duration: Option<f64>,
+    /// Software watchdog, s: a loop that has not ticked for this long raises a FATAL event
+    /// (default 0.1 s = 100 periods).
+    pub watchdog: f64,
+}
+
+impl Default for TimingConfig {
+    fn default() -> Self {
+        Self { period: 1e-3, lock_step: false, duration: None, watchdog: 0.1 }
+    }
+}
+
+/// Where frames come from and commands go.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Transport {
+    /// One frame per UDP datagram.
+    Udp,
+    /// Sensor frames on stdin, command frames on stdout, back to back.
+    Stdio,
+}
+
+/// The sensor link and its supervision.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LinkConfig {
+    /// Transport (default UDP).
+    pub transport: Transport,
+    /// Local UDP address (default `127.0.0.1:9000`; port 0 picks a free port).
+    pub bind: SocketAddr,
+    /// Where commands go; `None` (default): to the sender of the last good sensor frame.
+    pub peer: Option<SocketAddr>,
+    /// Time without a good sensor frame that faults the link, s (default 10 ms = 10 periods).
+    pub timeout: f64,
+    /// Consecutive good frames that clear a link fault (default 10).
+    pub recovery_frames: u32,
+    /// Frames that may be lost in one gap without a link fault (default 0: any loss faults).
+    pub gap_tolerance: u32,
+}
+
+impl Default for LinkConfig {
+    fn default() -> Self {
+        Self {
+            transport: Transport::Udp,
+            bind: SocketAddr::from(([127, 0, 0, 1], 9000)),
+            peer: None,
+            timeout: 0.01,
+            recovery_frames: 10,
+            gap_tolerance: 0,
+        }
+    }
+}
+
+/// The MCAP log.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LogConfig {
+    /// MCAP file; `None` (default): no log.
+    pub path: Option<PathBuf>,
+    /// Records buffered between the loop and the logging thread (default 8192 ≈ 2 s at 1 kHz
+    /// with four records per tick); a full queue drops records and counts them, never blocks.
+    pub queue: usize,
+}
+
+impl Default for LogConfig {
+    fn default() -> Self {
+        Self { path: None, queue: 8192 }
+    }
+}
+
+/// The whole ECU configuration.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EcuConfig {
+    /// Loop timing.
+    pub timing: TimingConfig,
+    /// Sensor link.
+    pub link: LinkConfig,
+    /// Log.
+    pub log: LogConfig,
+    /// The controller (law, damper model, sensing, fail-safe, current dynamics).
+    pub controller: controller::ControllerConfig<f64>,
+}
+
+/// An invalid configuration: the field and why (one line).
+#[derive(Clone, Debug, PartialEq)]
+pub enum ConfigError {
+    /// The file could not be read.
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's message.
+        message: String,
+    },
+    /// The TOML did not parse or has an unknown/mistyped field.
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message, on one line.
+        message: String,
+    },
+    /// A field has an invalid value.
+    Invalid {
+        /// The field path, e.g. `timing.period`.
+        field: String,
+        /// The value as written.
+        value: String,
+        /// What it must be.
+        requirement: &'static str,
+    },
+    /// The `[controller]` table is invalid (its error names the field).
+    Controller(controller::ConfigError),
+}
+
+impl std::fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Read { path, message } => write!(f, "{}: {message}", path.display()),
+            Self::Parse { path, message } => write!(f, "{}: {message}", path.display()),
+            Self::Invalid { field, value, requirement } => {
+                write!(f, "`{field}` = {value} must be {requirement}")
+            }
+            Self::Controller(error) => write!(f, "[controller] {error}"),
+        }
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+fn check(
+    ok: bool,
+    field: &str,
+    value: impl std::fmt::Display,
+    requirement: &'static str,
+) -> Result<(), ConfigError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(ConfigError::Invalid { field: field.to_owned(), value: value.to_string(), requirement })
+    }
+}
+
+impl EcuConfig {
+    /// Parses TOML text (`path` only names the source in errors); not yet validated.
+    pub fn from_toml(text: &str, path: &std::path::Path) -> Result<Self, ConfigError> {
+        toml::from_str(text).map_err(|error| {
+            let mut message = error.message().replace('\n', " ");
+            if let Some(span) = error.span() {
+                let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+                message = format!("line {line}: {message}");
+            }
+            ConfigError::Parse { path: path.to_path_buf(), message }
+        })
+    }
+
+    /// Reads and parses a TOML file; not yet validated.
+    pub fn load(path: &std::path::Path) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ConfigError::Read { path: path.to_path_buf(), message: e.to_string() })?;
+        Self::from_toml(&text, path)
+    }
+
+    /// Checks every field; the first invalid one is the error.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let t = &self.timing;
+        check(
+            t.period.is_finite() && t.period >= 1e-5 && t.period <= 0.1,
+            "timing.period",
+            t.period,
+            "in [1e-5, 0.1] s",
+        )?;
+        if let Some(d) = t.duration {
+            check(d.is_finite() && d > 0.0, "timing.duration", d, "a positive number of seconds")?;
+        }
+        check(
+            t.watchdog.is_finite() && t.watchdog >= 2.0 * t.period,
+            "timing.watchdog",
+            t.watchdog,
+            "at least two periods",
+        )?;
+        let l = &self.link;
+        check(
+            l.timeout.is_finite() && l.timeout >= t.period && l.timeout <= 10.0,
+            "link.timeout",
+            l.timeout,
+            "in [timing.period, 10] s",
+        )?;
+        check(
+            t.watchdog > l.timeout,
+            "timing.watchdog",
+            t.watchdog,
+            "longer than link.timeout (a lock-step loop waits that long for a frame)",
+        )?;
+        check(l.recovery_frames >= 1, "link.recovery_frames", l.recovery_frames, "at least 1")?;
+        check(self.log.queue >= 16, "log.queue", self.log.queue, "at least 16 records")?;
+        let fs = &self.controller.fail_safe;
+        check(
+            t.period >= fs.dt_min && t.period <= fs.dt_max,
+            "timing.period",
+            t.period,
+            "within controller.fail_safe.[dt_min, dt_max]",
+        )?;
+        self.controller.validate().map_err(ConfigError::Controller)
+    }
+}

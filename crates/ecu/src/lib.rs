@@ -1,0 +1,28 @@
+//! # ecu — the firmware-like controller process `mrtrain-ecu`
+//!
+//! The no_std [`controller`] running as it would on a vehicle's ECU, on a host: a fixed-rate loop
+//! (1 kHz default) that reads the newest sensor frame from UDP or stdin, checks the link, runs the
+//! controller, writes the current commands back, feeds a software watchdog and logs to MCAP —
+//! without allocating in the tick. Modules, one concept each:
+//!
+//! - [`protocol`]: the little-endian binary frames (sensor → ECU, command → vehicle), CRC-32,
+//!   typed decode errors. The simulator's HIL client uses [`protocol::SensorFrame::encode`] and
+//!   [`protocol::CommandFrame::decode`].
+//! - [`config`]: the TOML configuration with the `[controller]` table, validated at start-up.
+//! - [`engine`]: one tick without I/O: link supervision (timeout, gaps, bad frames, duplicates,
+//!   recovery after N good frames), the controller and the safe-current override.
+//! - [`transport`]: UDP and stdin/stdout.
+//! - [`run`]: the fixed-rate (or lock-step) loop, timing and the watchdog.
+//! - [`log`]: the logging thread and its MCAP channels.
+//!
+//! The library and binary contain no unsafe code (`unsafe_code` is `deny` here only so that the
+//! allocation-counting test may implement `GlobalAlloc`).
+
+#![forbid(unsafe_code)]
+
+pub mod config;
+pub mod engine;
+pub mod log;
+pub mod protocol;
+pub mod run;
+pub mod transport;

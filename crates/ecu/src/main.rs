@@ -1,0 +1,172 @@
+//! `mrtrain-ecu`: the controller as a firmware-like process (see the `ecu` library docs).
+//!
+//! Exit codes: 0 clean stop (SIGINT/SIGTERM, `--duration`, end of stdin); 1 run-time I/O error;
+//! 2 invalid configuration or arguments (one line on stderr naming the field).
+#![forbid(unsafe_code)]
+
+use std::io::Write;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::Duration;
+
+use clap::Parser;
+
+/// A line on stderr that cannot panic (a closed stderr is ignored; `eprintln!` would panic).
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+use ecu::config::{EcuConfig, Transport};
+use ecu::log::{LogSink, Logger};
+use ecu::run::{Ecu, spawn_watchdog};
+use ecu::transport::Link;
+
+/// The MR-damper controller as a fixed-rate ECU process: sensor frames in, current commands out.
+#[derive(Debug, Parser)]
+#[command(name = "mrtrain-ecu", version)]
+struct Cli {
+    /// TOML configuration (sections [timing], [link], [log], [controller]); defaults without.
+    #[arg(long, short)]
+    config: Option<PathBuf>,
+    /// UDP address to bind (overrides link.bind; port 0 = any free port, printed on stderr).
+    #[arg(long)]
+    bind: Option<SocketAddr>,
+    /// UDP peer for commands (overrides link.peer).
+    #[arg(long)]
+    peer: Option<SocketAddr>,
+    /// Frames on stdin, commands on stdout (overrides link.transport).
+    #[arg(long)]
+    stdio: bool,
+    /// Tick on each sensor frame instead of the wall clock (overrides timing.lock_step).
+    #[arg(long)]
+    lock_step: bool,
+    /// MCAP log file (overrides log.path).
+    #[arg(long)]
+    log: Option<PathBuf>,
+    /// Stop after this many seconds (overrides timing.duration).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Print the effective configuration as TOML and exit.
+    #[arg(long)]
+    print_config: bool,
+}
+
+fn configure(cli: &Cli) -> Result<EcuConfig, String> {
+    let mut config = match &cli.config {
+        Some(path) => EcuConfig::load(path).map_err(|e| e.to_string())?,
+        None => EcuConfig::default(),
+    };
+    if let Some(bind) = cli.bind {
+        config.link.bind = bind;
+    }
+    if cli.peer.is_some() {
+        config.link.peer = cli.peer;
+    }
+    if cli.stdio {
+        config.link.transport = Transport::Stdio;
+    }
+    if cli.lock_step {
+        config.timing.lock_step = true;
+    }
+    if cli.log.is_some() {
+        config.log.path.clone_from(&cli.log);
+    }
+    if cli.duration.is_some() {
+        config.timing.duration = cli.duration;
+    }
+    config.validate().map_err(|e| e.to_string())?;
+    Ok(config)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let config = match configure(&cli) {
+        Ok(config) => config,
+        Err(message) => {
+            say!("mrtrain-ecu: configuration error: {message}");
+            return ExitCode::from(2);
+        }
+    };
+    if cli.print_config {
+        match toml::to_string(&config) {
+            Ok(text) => {
+                print!("{text}");
+                return ExitCode::SUCCESS;
+            }
+            Err(error) => {
+                say!("mrtrain-ecu: {error}");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    match run(&config) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            say!("mrtrain-ecu: {message}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(config: &EcuConfig) -> Result<(), String> {
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed))
+            .map_err(|e| format!("signal handler: {e}"))?;
+    }
+    let link = match config.link.transport {
+        Transport::Udp => Link::udp(config.link.bind, config.link.peer)
+            .map_err(|e| format!("bind {}: {e}", config.link.bind))?,
+        Transport::Stdio => Link::stdio().map_err(|e| format!("stdin: {e}"))?,
+    };
+    if let Some(addr) = link.local_addr() {
+        say!("mrtrain-ecu: listening on udp://{addr}");
+    }
+    let (logger, sink) = match &config.log.path {
+        Some(path) => {
+            let (logger, sink) =
+                Logger::start(path, config.log.queue).map_err(|e| e.to_string())?;
+            (Some(logger), sink)
+        }
+        None => (None, LogSink::disabled()),
+    };
+    let mut ecu = Ecu::new(config, link, sink.clone()).map_err(|e| e.to_string())?;
+    let heartbeat = Arc::new(AtomicU64::new(0));
+    let watchdog_stop = Arc::new(AtomicBool::new(false));
+    let watchdog = spawn_watchdog(
+        ecu.start(),
+        Duration::from_secs_f64(config.timing.watchdog),
+        heartbeat.clone(),
+        watchdog_stop.clone(),
+        sink.clone(),
+    )
+    .map_err(|e| format!("watchdog thread: {e}"))?;
+    let duration = config.timing.duration.map(Duration::from_secs_f64);
+    let result = ecu.run(&stop, duration, &heartbeat);
+    watchdog_stop.store(true, Ordering::Relaxed);
+    let stalls = watchdog.join().unwrap_or(0);
+    let dropped = sink.dropped();
+    drop(ecu);
+    drop(sink);
+    let stats = result.map_err(|e| format!("link: {e}"))?;
+    say!(
+        "mrtrain-ecu: stopped after {} ticks, {} datagrams, {} commands, {} overruns, {} skipped deadlines, {} watchdog stalls, {} log records dropped",
+        stats.ticks,
+        stats.datagrams,
+        stats.commands,
+        stats.overruns,
+        stats.skipped,
+        stalls,
+        dropped
+    );
+    if let Some(logger) = logger {
+        let messages = logger.finish().map_err(|e| format!("log: {e}"))?;
+        say!("mrtrain-ecu: log finished, {messages} messages");
+    }
+    Ok(())
+}

@@ -1,0 +1,587 @@
+//! The ECU's wire protocol: fixed-size little-endian binary frames with a CRC-32.
+//!
+//! The same framing carries sensor frames (vehicle/simulator → ECU) and command frames
+//! (ECU → vehicle/simulator), over UDP (one frame per datagram) or a byte stream (stdin/stdout:
+//! frames back to back, self-delimited by their `length` field). Encoding and decoding work on
+//! caller-owned byte slices and never allocate.
+//!
+//! Values are `f64`: the simulator integrates in `f64`, and lock-step hardware-in-the-loop must
+//! hand the controller the very bits the in-process closed loop would (an `f32` wire format
+//! would round them, and the currents would differ from the in-process run). A real vehicle
+//! link could send `f32`; it would be a new `version`.
+//!
+//! ## Header (both types, 20 bytes)
+//!
+//! | offset | size | type | field |
+//! |---:|---:|---|---|
+//! | 0 | 4 | `[u8; 4]` | magic `b"MRTE"` ([`MAGIC`]) |
+//! | 4 | 1 | `u8` | protocol version, [`VERSION`] = 1 |
+//! | 5 | 1 | `u8` | message type: 1 sensor frame, 2 command frame ([`MessageType`]) |
+//! | 6 | 2 | `u16` | frame length in bytes including the CRC (188 or 112) |
+//! | 8 | 4 | `u32` | sequence number of the sender, +1 per frame, wrapping |
+//! | 12 | 8 | `u64` | timestamp of the sender, ns (simulation time or the sender's clock) |
+//!
+//! ## Sensor frame (type 1, [`SENSOR_FRAME_LEN`] = 188 bytes)
+//!
+//! | offset | size | type | field |
+//! |---:|---:|---|---|
+//! | 0 | 20 | | header |
+//! | 20 | 4 | `u32` | validity mask: bit `8·d + s` set ⇔ signal `s` of damper `d` is present |
+//! | 24 + 40·d | 8 | `f64` | damper `d`: LVDT displacement `x`, m (s = 0) |
+//! | 32 + 40·d | 8 | `f64` | damper `d`: strain-gauge force `f`, N (s = 1) |
+//! | 40 + 40·d | 8 | `f64` | damper `d`: car-body lateral velocity at the damper `ẋ_s`, m/s (s = 2) |
+//! | 48 + 40·d | 8 | `f64` | damper `d`: car-body lateral acceleration at the damper `ẍ_s`, m/s² (s = 3) |
+//! | 56 + 40·d | 8 | `f64` | damper `d`: bogie lateral velocity at the damper `ẋ_u`, m/s (s = 4) |
+//! | 184 | 4 | `u32` | CRC-32 (ISO-HDLC, as zlib/Ethernet) of bytes 0..184 |
+//!
+//! Dampers `d` = 0 ll, 1 lr, 2 tl, 3 tr (leading/trailing truck, left/right), as
+//! [`controller::LEADING_LEFT`] …; sign conventions as [`controller::DamperSignals`]. An absent
+//! signal (mask bit clear) is sent as 0.0 and decodes to `None`.
+//!
+//! ## Command frame (type 2, [`COMMAND_FRAME_LEN`] = 112 bytes)
+//!
+//! | offset | size | type | field |
+//! |---:|---:|---|---|
+//! | 0 | 20 | | header (the ECU's own sequence number and clock) |
+//! | 20 | 4 | `u32` | sequence number of the last sensor frame accepted (echo) |
+//! | 24 | 4 | `u32` | link status bits ([`LinkStatus`]) |
+//! | 28 + 20·d | 8 | `f64` | damper `d`: commanded coil current, A (finite, in `[0, i_max]`) |
+//! | 36 + 20·d | 8 | `f64` | damper `d`: the law's desired force, N (NaN on the safe current) |
+//! | 44 + 20·d | 1 | `u8` | damper `d`: mode ([`OutputMode`]) |
+//! | 45 + 20·d | 1 | `u8` | damper `d`: bit 0 clipped to passive-off |
+//! | 46 + 20·d | 2 | `u16` | damper `d`: fault bits, bit `s` = signal `s` flagged, bit 5 = bad `dt` |
+//! | 108 | 4 | `u32` | CRC-32 of bytes 0..108 |
+//!
+//! Decoding checks, in order: length ≥ header, magic, version, type, length field = expected
+//! size = slice length, CRC, then (for [`SensorFrame::decode`] and [`CommandFrame::decode`]) that
+//! every present value is finite (NaN desired forces excepted), naming the first bad field.
+
+use core::fmt;
+
+use controller::DamperSignals;
+
+/// Frame magic, the first four bytes.
+pub const MAGIC: [u8; 4] = *b"MRTE";
+/// Protocol version this module speaks.
+pub const VERSION: u8 = 1;
+/// Number of dampers in a frame (the vehicle's ll, lr, tl, tr).
+pub const DAMPERS: usize = 4;
+/// Header length, bytes.
+pub const HEADER_LEN: usize = 20;
+/// Sensor frame length, bytes.
+pub const SENSOR_FRAME_LEN: usize = 188;
+/// Command frame length, bytes.
+pub const COMMAND_FRAME_LEN: usize = 112;
+/// The longest frame, bytes (buffer size for either type).
+pub const MAX_FRAME_LEN: usize = SENSOR_FRAME_LEN;
+
+const SIGNALS: usize = 5;
+const SENSOR_DAMPER_STRIDE: usize = 8 * SIGNALS;
+const COMMAND_DAMPER_STRIDE: usize = 20;
+
+/// The message type byte.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum MessageType {
+    /// Sensor frame, vehicle → ECU.
+    Sensor = 1,
+    /// Command frame, ECU → vehicle.
+    Command = 2,
+}
+
+impl MessageType {
+    /// The frame length of this type, bytes.
+    pub const fn frame_len(self) -> usize {
+        match self {
+            Self::Sensor => SENSOR_FRAME_LEN,
+            Self::Command => COMMAND_FRAME_LEN,
+        }
+    }
+}
+
+/// A field of a frame, for error reports (`force[2]` = damper 2's force).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Field {
+    /// LVDT displacement of a damper.
+    Displacement(u8),
+    /// Strain-gauge force of a damper.
+    Force(u8),
+    /// Car-body velocity at a damper.
+    BodyVelocity(u8),
+    /// Car-body acceleration at a damper.
+    BodyAcceleration(u8),
+    /// Bogie velocity at a damper.
+    BogieVelocity(u8),
+    /// Commanded current of a damper.
+    Current(u8),
+    /// Desired force of a damper.
+    DesiredForce(u8),
+    /// Mode byte of a damper.
+    Mode(u8),
+}
+
+impl Field {
+    /// The sensor field of signal `s` (0..5, as the validity mask) of damper `d`.
+    const fn sensor(signal: usize, damper: usize) -> Self {
+        let d = damper as u8;
+        match signal {
+            0 => Self::Displacement(d),
+            1 => Self::Force(d),
+            2 => Self::BodyVelocity(d),
+            3 => Self::BodyAcceleration(d),
+            _ => Self::BogieVelocity(d),
+        }
+    }
+}
+
+impl fmt::Display for Field {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (name, d) = match *self {
+            Self::Displacement(d) => ("displacement", d),
+            Self::Force(d) => ("force", d),
+            Self::BodyVelocity(d) => ("body_velocity", d),
+            Self::BodyAcceleration(d) => ("body_acceleration", d),
+            Self::BogieVelocity(d) => ("bogie_velocity", d),
+            Self::Current(d) => ("current", d),
+            Self::DesiredForce(d) => ("desired_force", d),
+            Self::Mode(d) => ("mode", d),
+        };
+        write!(f, "{name}[{d}]")
+    }
+}
+
+/// Why bytes are not a valid frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DecodeError {
+    /// Fewer bytes than the header or than the frame type needs.
+    TooShort {
+        /// Bytes given.
+        len: usize,
+        /// Bytes needed.
+        needed: usize,
+    },
+    /// More bytes than the frame type has (or a length field that disagrees with the type).
+    WrongLength {
+        /// Bytes given (or the header's length field).
+        len: usize,
+        /// The frame type's length.
+        expected: usize,
+    },
+    /// The first four bytes are not [`MAGIC`].
+    BadMagic([u8; 4]),
+    /// A protocol version this module does not speak.
+    BadVersion(u8),
+    /// An unknown message type, or the other type than asked for.
+    WrongType {
+        /// The type byte found.
+        found: u8,
+        /// The type byte expected.
+        expected: u8,
+    },
+    /// The CRC-32 does not match the bytes.
+    BadCrc {
+        /// CRC stored in the frame.
+        stored: u32,
+        /// CRC computed over the frame.
+        computed: u32,
+    },
+    /// A present value is NaN or infinite.
+    NonFinite(Field),
+    /// A mode byte outside [`OutputMode`].
+    BadMode(Field, u8),
+}
+
+impl fmt::Display for DecodeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::TooShort { len, needed } => write!(f, "frame too short: {len} < {needed} bytes"),
+            Self::WrongLength { len, expected } => {
+                write!(f, "wrong frame length: {len} bytes, expected {expected}")
+            }
+            Self::BadMagic(m) => write!(f, "bad magic {m:02x?}"),
+            Self::BadVersion(v) => write!(f, "unsupported protocol version {v} (speaks {VERSION})"),
+            Self::WrongType { found, expected } => {
+                write!(f, "message type {found}, expected {expected}")
+            }
+            Self::BadCrc { stored, computed } => {
+                write!(f, "bad CRC: stored {stored:#010x}, computed {computed:#010x}")
+            }
+            Self::NonFinite(field) => write!(f, "non-finite value in {field}"),
+            Self::BadMode(field, value) => write!(f, "invalid {field} = {value}"),
+        }
+    }
+}
+
+impl std::error::Error for DecodeError {}
+
+/// The common header of a frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Header {
+    /// Message type.
+    pub kind: MessageType,
+    /// Sender's sequence number.
+    pub sequence: u32,
+    /// Sender's timestamp, ns.
+    pub timestamp_ns: u64,
+}
+
+/// CRC-32/ISO-HDLC (polynomial 0x04C11DB7 reflected, init and xor-out 0xFFFFFFFF) of `bytes`.
+pub fn crc32(bytes: &[u8]) -> u32 {
+    crc32fast::hash(bytes)
+}
+
+/// Peeks at a frame's type and total length from its first 8 bytes, for stream framing: `None`
+/// when `bytes` is shorter than 8, the magic or version is wrong or the type unknown.
+pub fn peek_frame(bytes: &[u8]) -> Option<(MessageType, usize)> {
+    let prefix = bytes.get(..8)?;
+    if prefix[..4] != MAGIC || prefix[4] != VERSION {
+        return None;
+    }
+    let kind = match prefix[5] {
+        1 => MessageType::Sensor,
+        2 => MessageType::Command,
+        _ => return None,
+    };
+    let len = usize::from(u16::from_le_bytes([prefix[6], prefix[7]]));
+    (len == kind.frame_len()).then_some((kind, len))
+}
+
+fn put_u32(buf: &mut [u8], offset: usize, value: u32) {
+    buf[offset..offset + 4].copy_from_slice(&value.to_le_bytes());
+}
+
+fn put_f64(buf: &mut [u8], offset: usize, value: f64) {
+    buf[offset..offset + 8].copy_from_slice(&value.to_le_bytes());
+}
+
+fn get_u32(buf: &[u8], offset: usize) -> u32 {
+    let mut b = [0; 4];
+    b.copy_from_slice(&buf[offset..offset + 4]);
+    u32::from_le_bytes(b)
+}
+
+fn get_f64(buf: &[u8], offset: usize) -> f64 {
+    let mut b = [0; 8];
+    b.copy_from_slice(&buf[offset..offset + 8]);
+    f64::from_le_bytes(b)
+}
+
+/// Writes the header and the CRC around a body already in `buf[HEADER_LEN..len − 4]`.
+fn seal(buf: &mut [u8], header: &Header) {
+    let len = header.kind.frame_len();
+    buf[..4].copy_from_slice(&MAGIC);
+    buf[4] = VERSION;
+    buf[5] = header.kind as u8;
+    buf[6..8].copy_from_slice(&(len as u16).to_le_bytes());
+    put_u32(buf, 8, header.sequence);
+    buf[12..20].copy_from_slice(&header.timestamp_ns.to_le_bytes());
+    let crc = crc32(&buf[..len - 4]);
+    put_u32(buf, len - 4, crc);
+}
+
+/// Checks everything but the values: length, magic, version, type and CRC.
+fn open(bytes: &[u8], kind: MessageType) -> Result<Header, DecodeError> {
+    let expected = kind.frame_len();
+    if bytes.len() < HEADER_LEN {
+        return Err(DecodeError::TooShort { len: bytes.len(), needed: HEADER_LEN });
+    }
+    let mut magic = [0; 4];
+    magic.copy_from_slice(&bytes[..4]);
+    if magic != MAGIC {
+        return Err(DecodeError::BadMagic(magic));
+    }
+    if bytes[4] != VERSION {
+        return Err(DecodeError::BadVersion(bytes[4]));
+    }
+    if bytes[5] != kind as u8 {
+        return Err(DecodeError::WrongType { found: bytes[5], expected: kind as u8 });
+    }
+    let declared = usize::from(u16::from_le_bytes([bytes[6], bytes[7]]));
+    if declared != expected {
+        return Err(DecodeError::WrongLength { len: declared, expected });
+    }
+    if bytes.len() < expected {
+        return Err(DecodeError::TooShort { len: bytes.len(), needed: expected });
+    }
+    if bytes.len() > expected {
+        return Err(DecodeError::WrongLength { len: bytes.len(), expected });
+    }
+    let stored = get_u32(bytes, expected - 4);
+    let computed = crc32(&bytes[..expected - 4]);
+    if stored != computed {
+        return Err(DecodeError::BadCrc { stored, computed });
+    }
+    let mut timestamp = [0; 8];
+    timestamp.copy_from_slice(&bytes[12..20]);
+    Ok(Header { kind, sequence: get_u32(bytes, 8), timestamp_ns: u64::from_le_bytes(timestamp) })
+}
+
+/// A sensor frame: sequence number, timestamp and the five signals of each damper.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorFrame {
+    /// Sender's sequence number.
+    pub sequence: u32,
+    /// Sender's timestamp, ns.
+    pub timestamp_ns: u64,
+    /// Signals of dampers ll, lr, tl, tr (`None` = absent).
+    pub dampers: [DamperSignals<f64>; DAMPERS],
+}
+
+fn signal_slots(signals: &DamperSignals<f64>) -> [Option<f64>; SIGNALS] {
+    [
+        signals.displacement,
+        signals.force,
+        signals.body_velocity,
+        signals.body_acceleration,
+        signals.bogie_velocity,
+    ]
+}
+
+impl SensorFrame {
+    /// A frame with every signal absent.
+    pub fn new(sequence: u32, timestamp_ns: u64) -> Self {
+        Self { sequence, timestamp_ns, dampers: [DamperSignals::default(); DAMPERS] }
+    }
+
+    /// Encodes into `buf[..SENSOR_FRAME_LEN]` and returns that slice; `None` when `buf` is
+    /// shorter than [`SENSOR_FRAME_LEN`]. Values are written as given (NaN included).
+    pub fn encode<'b>(&self, buf: &'b mut [u8]) -> Option<&'b [u8]> {
+        let buf = buf.get_mut(..SENSOR_FRAME_LEN)?;
+        let mut mask = 0u32;
+        for (d, signals) in self.dampers.iter().enumerate() {
+            for (s, value) in signal_slots(signals).into_iter().enumerate() {
+                let offset = HEADER_LEN + 4 + SENSOR_DAMPER_STRIDE * d + 8 * s;
+                if let Some(v) = value {
+                    mask |= 1 << (8 * d + s);
+                    put_f64(buf, offset, v);
+                } else {
+                    put_f64(buf, offset, 0.0);
+                }
+            }
+        }
+        put_u32(buf, HEADER_LEN, mask);
+        let header = Header {
+            kind: MessageType::Sensor,
+            sequence: self.sequence,
+            timestamp_ns: self.timestamp_ns,
+        };
+        seal(buf, &header);
+        Some(buf)
+    }
+
+    /// Decodes a frame, checking structure and CRC but not the values (NaN passes through, so
+    /// the controller's own checks can fault just the affected damper); see
+    /// [`Self::first_non_finite`].
+    pub fn decode_unchecked(bytes: &[u8]) -> Result<Self, DecodeError> {
+        let header = open(bytes, MessageType::Sensor)?;
+        let mask = get_u32(bytes, HEADER_LEN);
+        let mut frame = Self::new(header.sequence, header.timestamp_ns);
+        for (d, signals) in frame.dampers.iter_mut().enumerate() {
+            let value = |s: usize| {
+                let offset = HEADER_LEN + 4 + SENSOR_DAMPER_STRIDE * d + 8 * s;
+                (mask & (1 << (8 * d + s)) != 0).then(|| get_f64(bytes, offset))
+            };
+            *signals = DamperSignals {
+                displacement: value(0),
+                force: value(1),
+                body_velocity: value(2),
+                body_acceleration: value(3),
+                bogie_velocity: value(4),
+            };
+        }
+        Ok(frame)
+    }
+
+    /// Decodes a frame and rejects a non-finite present value ([`DecodeError::NonFinite`]).
+    pub fn decode(bytes: &[u8]) -> Result<Self, DecodeError> {
+        let frame = Self::decode_unchecked(bytes)?;
+        match frame.first_non_finite() {
+            Some(field) => Err(DecodeError::NonFinite(field)),
+            None => Ok(frame),
+        }
+    }
+
+    /// The first present value that is NaN or infinite, in wire order.
+    pub fn first_non_finite(&self) -> Option<Field> {
+        self.dampers.iter().enumerate().find_map(|(d, signals)| {
+            signal_slots(signals)
+                .into_iter()
+                .position(|v| v.is_some_and(|v| !v.is_finite()))
+                .map(|s| Field::sensor(s, d))
+        })
+    }
+}
+
+/// Link status bits of a command frame (a small bit set).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct LinkStatus(pub u32);
+
+impl LinkStatus {
+    /// No sensor frame for longer than the configured timeout.
+    pub const TIMEOUT: Self = Self(1);
+    /// Sensor frames were lost (sequence gap) since the previous command.
+    pub const SEQUENCE_GAP: Self = Self(1 << 1);
+    /// A datagram that failed to decode (garbage, truncated, bad CRC …) since the previous
+    /// command.
+    pub const BAD_FRAME: Self = Self(1 << 2);
+    /// A duplicated or out-of-order sensor frame was discarded since the previous command.
+    pub const DUPLICATE: Self = Self(1 << 3);
+    /// The link is faulted: every damper is on the safe current until enough good frames.
+    pub const LINK_FAULT: Self = Self(1 << 4);
+    /// The previous tick overran its period.
+    pub const OVERRUN: Self = Self(1 << 5);
+    /// No new sensor frame this tick: the command repeats the last control output.
+    pub const NO_NEW_FRAME: Self = Self(1 << 6);
+
+    /// Whether every bit of `other` is set.
+    pub const fn contains(self, other: Self) -> bool {
+        self.0 & other.0 == other.0
+    }
+    /// Sets the bits of `other`.
+    pub fn insert(&mut self, other: Self) {
+        self.0 |= other.0;
+    }
+}
+
+/// How a damper's current was decided (the command frame's mode byte).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum OutputMode {
+    /// Control with the force sensor (0).
+    ForceFeedback = 0,
+    /// Control with the model-based observer (1).
+    Observer = 1,
+    /// The force signal faulted; the observer took over (2).
+    ObserverTakeover = 2,
+    /// A signal of this damper faulted: safe current (3).
+    SafeCurrent = 3,
+    /// The link faulted: safe current for every damper (4).
+    LinkSafe = 4,
+}
+
+impl OutputMode {
+    fn from_byte(byte: u8) -> Option<Self> {
+        Some(match byte {
+            0 => Self::ForceFeedback,
+            1 => Self::Observer,
+            2 => Self::ObserverTakeover,
+            3 => Self::SafeCurrent,
+            4 => Self::LinkSafe,
+            _ => return None,
+        })
+    }
+}
+
+impl From<controller::DamperMode> for OutputMode {
+    fn from(mode: controller::DamperMode) -> Self {
+        match mode {
+            controller::DamperMode::ForceFeedback => Self::ForceFeedback,
+            controller::DamperMode::Observer => Self::Observer,
+            controller::DamperMode::ObserverTakeover => Self::ObserverTakeover,
+            controller::DamperMode::SafeCurrent => Self::SafeCurrent,
+        }
+    }
+}
+
+/// The command to one damper.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DamperOutput {
+    /// Coil current, A.
+    pub current: f64,
+    /// The law's desired force, N (NaN when the law was not evaluated).
+    pub desired_force: f64,
+    /// How the current was decided.
+    pub mode: OutputMode,
+    /// Whether a non-dissipative demand was clipped to passive-off.
+    pub clipped: bool,
+    /// Fault bits: bit `s` = signal `s` (displacement, force, body velocity, body acceleration,
+    /// bogie velocity) flagged this tick, bit 5 = bad `dt`.
+    pub faults: u16,
+}
+
+impl DamperOutput {
+    /// The safe output: `current` A, no desired force, mode `mode`.
+    pub const fn safe(current: f64, mode: OutputMode) -> Self {
+        Self { current, desired_force: f64::NAN, mode, clipped: false, faults: 0 }
+    }
+}
+
+/// A command frame: the ECU's sequence number and clock, the echo, link status and the four
+/// damper outputs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CommandFrame {
+    /// The ECU's sequence number.
+    pub sequence: u32,
+    /// The ECU's timestamp, ns since its start.
+    pub timestamp_ns: u64,
+    /// Sequence number of the last accepted sensor frame.
+    pub echo_sequence: u32,
+    /// Link status bits.
+    pub status: LinkStatus,
+    /// Outputs for dampers ll, lr, tl, tr.
+    pub dampers: [DamperOutput; DAMPERS],
+}
+
+impl CommandFrame {
+    /// Encodes into `buf[..COMMAND_FRAME_LEN]` and returns that slice; `None` when `buf` is
+    /// shorter than [`COMMAND_FRAME_LEN`].
+    pub fn encode<'b>(&self, buf: &'b mut [u8]) -> Option<&'b [u8]> {
+        let buf = buf.get_mut(..COMMAND_FRAME_LEN)?;
+        put_u32(buf, HEADER_LEN, self.echo_sequence);
+        put_u32(buf, HEADER_LEN + 4, self.status.0);
+        for (d, out) in self.dampers.iter().enumerate() {
+            let o = HEADER_LEN + 8 + COMMAND_DAMPER_STRIDE * d;
+            put_f64(buf, o, out.current);
+            put_f64(buf, o + 8, out.desired_force);
+            buf[o + 16] = out.mode as u8;
+            buf[o + 17] = u8::from(out.clipped);
+            buf[o + 18..o + 20].copy_from_slice(&out.faults.to_le_bytes());
+        }
+        let header = Header {
+            kind: MessageType::Command,
+            sequence: self.sequence,
+            timestamp_ns: self.timestamp_ns,
+        };
+        seal(buf, &header);
+        Some(buf)
+    }
+
+    /// Decodes a frame: structure, CRC, a finite current and a known mode for every damper
+    /// (desired forces may be NaN).
+    pub fn decode(bytes: &[u8]) -> Result<Self, DecodeError> {
+        let header = open(bytes, MessageType::Command)?;
+        let mut dampers = [DamperOutput::safe(0.0, OutputMode::SafeCurrent); DAMPERS];
+        for (d, out) in dampers.iter_mut().enumerate() {
+            let o = HEADER_LEN + 8 + COMMAND_DAMPER_STRIDE * d;
+            let current = get_f64(bytes, o);
+            if !current.is_finite() {
+                return Err(DecodeError::NonFinite(Field::Current(d as u8)));
+            }
+            let desired_force = get_f64(bytes, o + 8);
+            if desired_force.is_infinite() {
+                return Err(DecodeError::NonFinite(Field::DesiredForce(d as u8)));
+            }
+            let mode = OutputMode::from_byte(bytes[o + 16])
+                .ok_or(DecodeError::BadMode(Field::Mode(d as u8), bytes[o + 16]))?;
+            *out = DamperOutput {
+                current,
+                desired_force,
+                mode,
+                clipped: bytes[o + 17] & 1 != 0,
+                faults: u16::from_le_bytes([bytes[o + 18], bytes[o + 19]]),
+            };
+        }
+        Ok(Self {
+            sequence: header.sequence,
+            timestamp_ns: header.timestamp_ns,
+            echo_sequence: get_u32(bytes, HEADER_LEN),
+            status: LinkStatus(get_u32(bytes, HEADER_LEN + 4)),
+            dampers,
+        })
+    }
+
+    /// The four currents, A.
+    pub fn currents(&self) -> [f64; DAMPERS] {
+        self.dampers.map(|d| d.current)
+    }
+}

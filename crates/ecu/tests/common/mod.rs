@@ -1,0 +1,164 @@
+//! Shared test helpers: synthetic sensor signals and a driver for the `mrtrain-ecu` process.
+#![allow(dead_code)] // each test binary uses a different subset
+
+use std::io::Read;
+use std::net::{SocketAddr, UdpSocket};
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use controller::DamperSignals;
+use ecu::protocol::{COMMAND_FRAME_LEN, CommandFrame, SENSOR_FRAME_LEN, SensorFrame};
+
+/// The 1 kHz period, ns.
+pub const PERIOD_NS: u64 = 1_000_000;
+
+/// Plausible signals of sample `k` at 1 kHz: a 1.5 Hz relative motion of 5 mm with a force in
+/// quadrature plus stiffness, per damper a different phase; all within the controller's limits.
+pub fn signals(k: u64) -> [DamperSignals<f64>; 4] {
+    let t = k as f64 * 1e-3;
+    let w = 2.0 * std::f64::consts::PI * 1.5;
+    core::array::from_fn(|d| {
+        let p = d as f64 * 0.7;
+        DamperSignals {
+            displacement: Some(0.005 * (w * t + p).sin()),
+            force: Some(2000.0 * (w * t + p).cos() + 300.0 * (w * t + p).sin()),
+            body_velocity: Some(0.02 * (w * t + p + 0.4).cos()),
+            body_acceleration: Some(-0.02 * w * (w * t + p + 0.4).sin()),
+            bogie_velocity: Some(0.03 * (w * t + p - 0.2).cos()),
+        }
+    })
+}
+
+/// Encodes the sensor frame of sample `sequence`.
+pub fn sensor_bytes(sequence: u32) -> Vec<u8> {
+    let frame = SensorFrame {
+        sequence,
+        timestamp_ns: u64::from(sequence) * PERIOD_NS,
+        dampers: signals(u64::from(sequence)),
+    };
+    let mut buf = [0u8; SENSOR_FRAME_LEN];
+    frame.encode(&mut buf).unwrap().to_vec()
+}
+
+/// A unique temporary path.
+pub fn temp_path(name: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("mrtrain-ecu-test-{}-{name}", std::process::id()))
+}
+
+/// A running `mrtrain-ecu` and the test's UDP peer.
+pub struct EcuProcess {
+    pub child: Child,
+    pub peer: UdpSocket,
+    pub ecu: SocketAddr,
+}
+
+/// Writes `toml` to a file and starts the binary on 127.0.0.1 with an ephemeral port, commands
+/// to the test's own socket; waits (≤ 10 s) for its "listening" line to learn the port.
+pub fn start_ecu(name: &str, toml: &str, extra: &[&str]) -> EcuProcess {
+    let peer = UdpSocket::bind("127.0.0.1:0").unwrap();
+    peer.set_read_timeout(Some(Duration::from_millis(200))).unwrap();
+    let config = temp_path(&format!("{name}.toml"));
+    std::fs::write(&config, toml).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mrtrain-ecu"))
+        .arg("--config")
+        .arg(&config)
+        .args(["--bind", "127.0.0.1:0", "--peer", &peer.local_addr().unwrap().to_string()])
+        .args(extra)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stderr = child.stderr.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut text = Vec::new();
+        let mut byte = [0u8; 1];
+        while stderr.read(&mut byte).map(|n| n == 1).unwrap_or(false) {
+            text.push(byte[0]);
+            if byte[0] == b'\n' {
+                let line = String::from_utf8_lossy(&text).into_owned();
+                text.clear();
+                // Keep draining after the test stops listening: a closed pipe would make the
+                // ECU's later stderr lines fail.
+                let _ = tx.send(line);
+            }
+        }
+    });
+    let deadline = Instant::now() + Duration::from_secs(10);
+    let ecu = loop {
+        let line = rx
+            .recv_timeout(deadline.saturating_duration_since(Instant::now()))
+            .expect("ecu did not start");
+        if let Some(addr) = line.trim().strip_prefix("mrtrain-ecu: listening on udp://") {
+            break addr.parse().unwrap();
+        }
+    };
+    EcuProcess { child, peer, ecu }
+}
+
+impl EcuProcess {
+    /// Sends raw bytes to the ECU.
+    pub fn send(&self, bytes: &[u8]) {
+        self.peer.send_to(bytes, self.ecu).unwrap();
+    }
+
+    /// Receives command frames for `duration`, at most `max` (bounded).
+    pub fn commands_for(&self, duration: Duration, max: usize) -> Vec<CommandFrame> {
+        let end = Instant::now() + duration;
+        let mut out = Vec::new();
+        let mut buf = [0u8; 512];
+        while Instant::now() < end && out.len() < max {
+            if let Ok(n) = self.peer.recv(&mut buf) {
+                if let Ok(c) = CommandFrame::decode(&buf[..n]) {
+                    out.push(c);
+                }
+            }
+        }
+        out
+    }
+
+    /// Receives until a command answers sensor frame `sequence` (≤ 2 s); every command seen.
+    pub fn until_echo(&self, sequence: u32) -> Vec<CommandFrame> {
+        let end = Instant::now() + Duration::from_secs(2);
+        let mut out = Vec::new();
+        let mut buf = [0u8; 512];
+        while Instant::now() < end {
+            if let Ok(n) = self.peer.recv(&mut buf) {
+                if n == COMMAND_FRAME_LEN {
+                    if let Ok(c) = CommandFrame::decode(&buf[..n]) {
+                        out.push(c);
+                        if c.echo_sequence == sequence
+                            && !c.status.contains(ecu::protocol::LinkStatus::NO_NEW_FRAME)
+                        {
+                            return out;
+                        }
+                    }
+                }
+            }
+        }
+        panic!("no command answered frame {sequence}");
+    }
+
+    /// Sends SIGTERM and waits (≤ 10 s) for the exit status.
+    pub fn terminate(mut self) -> std::process::ExitStatus {
+        let pid = self.child.id().to_string();
+        Command::new("kill").args(["-TERM", &pid]).status().unwrap();
+        let end = Instant::now() + Duration::from_secs(10);
+        loop {
+            if let Some(status) = self.child.try_wait().unwrap() {
+                return status;
+            }
+            assert!(Instant::now() < end, "ecu did not stop on SIGTERM");
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+}
+
+impl Drop for EcuProcess {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}

@@ -1,0 +1,252 @@
+//! `mrtrain-ecu` as a real process on 127.0.0.1 (ephemeral port), driven by a test-side UDP peer.
+//! Every loop here is bounded in count and time.
+
+mod common;
+
+use std::io::{Read, Write};
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use common::{EcuProcess, sensor_bytes, signals, start_ecu, temp_path};
+use controller::{Controller, ControllerConfig, Frame};
+use ecu::protocol::{CommandFrame, LinkStatus, OutputMode, SENSOR_FRAME_LEN, SensorFrame};
+
+fn all_link_safe(c: &CommandFrame) -> bool {
+    c.dampers.iter().all(|d| d.mode == OutputMode::LinkSafe && d.current == 0.0)
+}
+
+fn controlled(c: &CommandFrame) -> bool {
+    c.dampers.iter().all(|d| d.mode == OutputMode::ForceFeedback)
+}
+
+/// Sends good frames `range` one by one, each answered before the next; the last answer.
+fn good_frames(ecu: &EcuProcess, range: std::ops::Range<u32>) -> CommandFrame {
+    let mut last = None;
+    for s in range {
+        ecu.send(&sensor_bytes(s));
+        last = ecu.until_echo(s).pop();
+    }
+    last.unwrap()
+}
+
+#[test]
+fn fault_injection_through_the_socket_and_a_finished_log_on_sigterm() {
+    let log = temp_path("faults.mcap");
+    let toml = format!(
+        "[timing]\nperiod = 0.001\n[link]\ntimeout = 0.05\nrecovery_frames = 5\n[log]\npath = {:?}\n",
+        log.display().to_string()
+    );
+    let ecu = start_ecu("faults", &toml, &[]);
+    // Before any frame: the ECU sends the safe current to its configured peer every tick.
+    let waiting = ecu.commands_for(Duration::from_millis(30), 100);
+    assert!(!waiting.is_empty() && waiting.iter().all(all_link_safe));
+
+    assert!(controlled(&good_frames(&ecu, 0..100)));
+
+    // Garbage, then a frame with a bad CRC: each faults the link; 5 good frames recover it.
+    let mut corrupted = sensor_bytes(100);
+    corrupted[77] ^= 0x01;
+    let mut next = 100;
+    for bad in [b"garbage datagram".to_vec(), corrupted, sensor_bytes(5)[..120].to_vec()] {
+        ecu.send(&bad);
+        ecu.send(&sensor_bytes(next));
+        let seen = ecu.until_echo(next);
+        assert!(seen.iter().any(|c| c.status.contains(LinkStatus::BAD_FRAME)));
+        assert!(all_link_safe(seen.last().unwrap()), "the link is faulted");
+        let fourth = good_frames(&ecu, next + 1..next + 4);
+        assert!(all_link_safe(&fourth), "4 good frames are not enough");
+        assert!(controlled(&good_frames(&ecu, next + 4..next + 5)), "the 5th recovers");
+        next += 5;
+    }
+
+    // A duplicated frame is discarded without a fault.
+    ecu.send(&sensor_bytes(next - 1));
+    ecu.send(&sensor_bytes(next));
+    let seen = ecu.until_echo(next);
+    assert!(seen.iter().any(|c| c.status.contains(LinkStatus::DUPLICATE)));
+    assert!(controlled(seen.last().unwrap()));
+    next += 1;
+
+    // Dropped frames: a gap of 3 faults the link until 5 good frames.
+    ecu.send(&sensor_bytes(next + 3));
+    let seen = ecu.until_echo(next + 3);
+    assert!(seen.last().unwrap().status.contains(LinkStatus::SEQUENCE_GAP));
+    assert!(all_link_safe(seen.last().unwrap()));
+    assert!(controlled(&good_frames(&ecu, next + 4..next + 8)));
+    next += 8;
+
+    // NaN displacement on damper 2: that damper alone goes to the safe current.
+    let mut frame =
+        SensorFrame { sequence: next, timestamp_ns: 0, dampers: signals(u64::from(next)) };
+    frame.dampers[2].displacement = Some(f64::NAN);
+    let mut buf = [0u8; SENSOR_FRAME_LEN];
+    ecu.send(frame.encode(&mut buf).unwrap());
+    let answer = *ecu.until_echo(next).last().unwrap();
+    assert_eq!(answer.dampers[2].mode, OutputMode::SafeCurrent);
+    assert_eq!(answer.dampers[2].current, 0.0);
+    assert_eq!(answer.dampers[0].mode, OutputMode::ForceFeedback);
+    next += 1;
+    let silent_after = next - 1;
+
+    // A silent sender: after 50 ms every command is the safe current with TIMEOUT set.
+    let during = ecu.commands_for(Duration::from_millis(200), 1000);
+    let first_timeout = during.iter().position(|c| c.status.contains(LinkStatus::TIMEOUT)).unwrap();
+    assert!(during[first_timeout..].iter().all(all_link_safe));
+    assert!(during[..first_timeout].iter().all(|c| !c.status.contains(LinkStatus::LINK_FAULT)));
+    // Recovery after 5 good frames.
+    assert!(all_link_safe(&good_frames(&ecu, next..next + 4)));
+    assert!(controlled(&good_frames(&ecu, next + 4..next + 5)));
+    let frames_sent_good = next + 5;
+
+    let status = ecu.terminate();
+    assert!(status.success(), "{status:?}");
+
+    let log = telemetry::read_log(&log).unwrap();
+    let counts = log.message_counts();
+    for topic in
+        ["/ecu/sensors", "/ecu/commands", "/ecu/desired_force", "/ecu/timing", "/ecu/events"]
+    {
+        assert!(counts.contains_key(topic), "{topic} missing: {counts:?}");
+    }
+    assert_eq!(log.channels["/ecu/events"].schema_name, "foxglove.Log");
+    assert_eq!(log.channels["/ecu/timing"].schema_encoding, "jsonschema");
+    // One command and one timing record per tick; one sensor and desired-force record per frame
+    // the controller ran on (every good, non-duplicate frame here, as each was answered first).
+    assert_eq!(counts["/ecu/commands"], counts["/ecu/timing"]);
+    assert_eq!(counts["/ecu/sensors"], counts["/ecu/desired_force"]);
+    // Sequence numbers 0..frames_sent_good were all sent except the three of the gap.
+    let controlled_frames = frames_sent_good as usize - 3;
+    assert_eq!(counts["/ecu/sensors"], controlled_frames, "{counts:?}");
+    assert_eq!(log.summary_message_count as usize, counts.values().sum::<usize>());
+
+    let events: Vec<String> = log
+        .topic("/ecu/events")
+        .iter()
+        .map(|m| m.value["message"].as_str().unwrap().to_owned())
+        .collect();
+    for needle in [
+        "bad frame: frame too short",
+        "bad frame: bad CRC",
+        "duplicate/out-of-order frame",
+        "sequence gap: 3 frame(s) lost",
+        "non-finite sensor value in displacement[2]",
+        "timeout: no good frame",
+        "link recovered after 5 good frames",
+        "mrtrain-ecu stopped",
+    ] {
+        assert!(events.iter().any(|e| e.contains(needle)), "no event {needle:?} in {events:#?}");
+    }
+
+    // "Within one tick after the timeout", from the ECU's own clock: the tick that raised the
+    // timeout is the first whose distance from the last good frame exceeds 50 ms, so it is at
+    // most 50 ms + (its distance from the previous tick) after that frame.
+    let sensors = log.topic("/ecu/sensors");
+    let last_good = sensors.iter().rfind(|m| m.value["sequence"] == silent_after).unwrap().log_time;
+    let commands = log.topic("/ecu/commands");
+    let k = commands
+        .iter()
+        .position(|m| m.value["status"].as_u64().unwrap() & u64::from(LinkStatus::TIMEOUT.0) != 0)
+        .unwrap();
+    let (t_fault, t_before) = (commands[k].log_time, commands[k - 1].log_time);
+    assert!(t_fault - last_good > 50_000_000);
+    assert!(t_before - last_good <= 50_000_000);
+    assert!(t_fault - last_good <= 50_000_000 + (t_fault - t_before));
+}
+
+#[test]
+fn lock_step_currents_equal_the_in_process_controller() {
+    let log = temp_path("lockstep.mcap");
+    let toml = format!(
+        "[timing]\nlock_step = true\nwatchdog = 5.0\n[link]\ntimeout = 1.0\n[log]\npath = {:?}\n",
+        log.display().to_string()
+    );
+    let ecu = start_ecu("lockstep", &toml, &[]);
+    let mut reference = Controller::<f64, 4>::new(ControllerConfig::default()).unwrap();
+    let n = 2000;
+    for s in 0..n {
+        ecu.send(&sensor_bytes(s));
+        let answer = *ecu.until_echo(s).last().unwrap();
+        let expected = reference.tick(&Frame { dt: 1e-3, dampers: signals(u64::from(s)) });
+        for (got, want) in answer.dampers.iter().zip(&expected) {
+            assert_eq!(got.current.to_bits(), want.current.to_bits(), "frame {s}");
+        }
+    }
+    assert!(ecu.terminate().success());
+    let log = telemetry::read_log(&log).unwrap();
+    assert_eq!(log.message_counts()["/ecu/sensors"], n as usize);
+    // Lock-step has no wall-clock deadline: lateness is 0 by definition.
+    assert!(log.topic("/ecu/timing").iter().all(|m| m.value["lateness_ns"] == 0));
+}
+
+#[test]
+fn stdio_pipe_in_lock_step_ends_cleanly_at_end_of_input() {
+    // A generous timeout: a stalled writer must not fault the link in this test.
+    let config = temp_path("stdio.toml");
+    std::fs::write(&config, "[link]\ntimeout = 2.0\n[timing]\nwatchdog = 5.0\n").unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mrtrain-ecu"))
+        .args(["--stdio", "--lock-step", "--config"])
+        .arg(&config)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut input = Vec::new();
+    input.extend_from_slice(b"\x00junk before the first frame");
+    for s in 0..200 {
+        input.extend_from_slice(&sensor_bytes(s));
+    }
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || {
+        // Paced in small bursts so that lock-step sees the frames one by one.
+        for chunk in input.chunks(SENSOR_FRAME_LEN) {
+            stdin.write_all(chunk).unwrap();
+            std::thread::sleep(Duration::from_micros(200));
+        }
+    });
+    let mut out = Vec::new();
+    child.stdout.take().unwrap().read_to_end(&mut out).unwrap();
+    writer.join().unwrap();
+    assert!(child.wait().unwrap().success());
+    let commands: Vec<CommandFrame> =
+        out.chunks(112).map(|c| CommandFrame::decode(c).unwrap()).collect();
+    let mut reference = Controller::<f64, 4>::new(ControllerConfig::default()).unwrap();
+    let answers: Vec<&CommandFrame> =
+        commands.iter().filter(|c| !c.status.contains(LinkStatus::NO_NEW_FRAME)).collect();
+    assert_eq!(answers.len(), 200);
+    for (s, answer) in answers.iter().enumerate() {
+        assert_eq!(answer.echo_sequence, s as u32);
+        let expected = reference.tick(&Frame { dt: 1e-3, dampers: signals(s as u64) });
+        for (got, want) in answer.dampers.iter().zip(&expected) {
+            assert_eq!(got.current.to_bits(), want.current.to_bits(), "frame {s}");
+        }
+    }
+}
+
+fn config_error(toml: &str) -> (Option<i32>, String) {
+    let path = temp_path(&format!("bad-{}.toml", toml.len()));
+    std::fs::write(&path, toml).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_mrtrain-ecu"))
+        .arg("--config")
+        .arg(&path)
+        .output()
+        .unwrap();
+    (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn invalid_configuration_exits_2_with_one_line_naming_the_field() {
+    for (toml, needle) in [
+        ("[timing]\nperiod = -1.0\n", "timing.period"),
+        ("[link]\ntimeout = 0.0\n", "link.timeout"),
+        ("[link]\nrecovery_frames = 0\n", "link.recovery_frames"),
+        ("[timing]\nperiod = 0.001\nspeed = 3\n", "unknown field `speed`"),
+        ("[link]\nbind = \"not an address\"\n", "line 2"),
+        ("[controller.fail_safe]\nrecovery_ticks = 0\n", "fail_safe.recovery_ticks"),
+    ] {
+        let (code, stderr) = config_error(toml);
+        assert_eq!(code, Some(2), "{toml}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(stderr.contains(needle), "{toml}: {stderr}");
+    }
+}
