@@ -6,6 +6,7 @@
 //! lock_step = false       # tick on each sensor frame instead of the wall clock (HIL)
 //! duration = 60.0         # s, stop after this long (absent: run until SIGINT/SIGTERM)
 //! watchdog = 0.1          # s, a loop stalled this long raises a FATAL event
+//! spin = 0.0              # s of busy-wait before each deadline (less wake-up latency)
 //!
 //! [link]
 //! transport = "udp"       # or "stdio": frames on stdin, commands on stdout
@@ -42,11 +43,15 @@ pub struct TimingConfig {
     /// Software watchdog, s: a loop that has not ticked for this long raises a FATAL event
     /// (default 0.1 s = 100 periods).
     pub watchdog: f64,
+    /// Busy-wait before each deadline, s: the loop sleeps until `deadline − spin`, then spins,
+    /// trading one core's idle time for less wake-up latency (default 0: sleep only, the right
+    /// choice on a shared host).
+    pub spin: f64,
 }
 
 impl Default for TimingConfig {
     fn default() -> Self {
-        Self { period: 1e-3, lock_step: false, duration: None, watchdog: 0.1 }
+        Self { period: 1e-3, lock_step: false, duration: None, watchdog: 0.1, spin: 0.0 }
     }
 }
 
@@ -217,6 +222,12 @@ impl EcuConfig {
             "timing.watchdog",
             t.watchdog,
             "at least two periods",
+        )?;
+        check(
+            t.spin.is_finite() && t.spin >= 0.0 && t.spin <= t.period,
+            "timing.spin",
+            t.spin,
+            "in [0, timing.period] s",
         )?;
         let l = &self.link;
         check(

@@ -3,8 +3,9 @@
 //! hands a record to the logging thread. Buffers are sized at start-up; a tick never allocates
 //! (`tests/no_alloc.rs` counts).
 //!
-//! Free-running: tick `k` is due at `start + k·Δt`; the loop sleeps until then, so the lateness
-//! (tick start − deadline) is the OS's wake-up latency. A tick that overruns its period is
+//! Free-running: tick `k` is due at `start + k·Δt`; the loop sleeps until then (optionally
+//! sleeping until `timing.spin` before and busy-waiting the rest), so the lateness (tick start −
+//! deadline) is the OS's wake-up latency. A tick that overruns its period is
 //! logged and flagged in the next command; deadlines that have passed entirely are skipped (not
 //! caught up in a burst). Lock-step: a tick starts when a datagram arrives, or when none has
 //! arrived within `link.timeout` (the engine then faults the link on time as usual).
@@ -53,6 +54,7 @@ pub struct Ecu {
     start: Instant,
     period: Duration,
     lock_step: bool,
+    spin: Duration,
     timeout: Duration,
     rx: [u8; RECV_BUF_LEN],
     tx: [u8; COMMAND_FRAME_LEN],
@@ -75,6 +77,7 @@ impl Ecu {
             start: Instant::now(),
             period: Duration::from_secs_f64(config.timing.period),
             lock_step: config.timing.lock_step,
+            spin: Duration::from_secs_f64(config.timing.spin),
             timeout: Duration::from_secs_f64(config.link.timeout),
             rx: [0; RECV_BUF_LEN],
             tx: [0; COMMAND_FRAME_LEN],
@@ -194,8 +197,12 @@ impl Ecu {
                 self.step(None)?
             } else {
                 let now = Instant::now();
-                if now < deadline {
-                    std::thread::sleep(deadline - now);
+                let wake = deadline.checked_sub(self.spin).unwrap_or(deadline);
+                if now < wake {
+                    std::thread::sleep(wake - now);
+                }
+                while Instant::now() < deadline {
+                    std::hint::spin_loop();
                 }
                 let step = self.step(Some(deadline))?;
                 deadline += self.period;
