@@ -8,12 +8,14 @@
 
 use mr_model::{QuadraticInCurrent, Real, Saturation, velocity_amplitude};
 
+use crate::current_dynamics::CurrentDynamics;
 use crate::differentiator::{Differentiator, DifferentiatorCoefficients};
+use crate::observer::StateEstimator;
+use crate::tracking::{TrackingState, track_force};
 use crate::validation::{Debounce, SignalValidator, Validated};
 use crate::{
-    ConfigError, ControllerConfig, CurrentDynamics, DamperCommand, DamperEstimate, DamperFaults,
-    DamperMode, DamperSignals, Frame, InternalVelocity, LawInputs, RequiredSignals, StateEstimator,
-    StateSource, TrackingState, track_force,
+    ConfigError, ControllerConfig, DamperCommand, DamperEstimate, DamperFaults, DamperMode,
+    DamperSignals, Frame, InternalVelocity, LawInputs, RequiredSignals, StateSource,
 };
 
 /// Per-damper memory (`Copy`): validators, filters, observer and command-path state.
@@ -252,7 +254,7 @@ impl<T: Real> TickContext<'_, T> {
         let mut mode = DamperMode::ForceFeedback;
         let internal_velocity = if uses_force_sensor && f.usable {
             f.value.map(|force| {
-                memory.estimator.from_force(params, self.coefficients, displacement, force)
+                memory.estimator.update_from_force(params, self.coefficients, displacement, force)
             })
         } else {
             if uses_force_sensor {
@@ -271,7 +273,7 @@ impl<T: Real> TickContext<'_, T> {
             } else {
                 memory
                     .estimator
-                    .from_model(params, displacement, memory.applied_current, vm, dt)
+                    .update_from_model(params, displacement, memory.applied_current, vm, dt)
                     .ok()
             }
         };

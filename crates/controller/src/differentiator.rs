@@ -121,11 +121,6 @@ impl<T: Real> Differentiator<T> {
     pub fn reset(&mut self) {
         self.initialised = false;
     }
-
-    /// The last estimate.
-    pub fn last(&self) -> Derivatives<T> {
-        self.state
-    }
 }
 
 #[cfg(test)]

@@ -41,7 +41,7 @@ mod command;
 mod config;
 mod controller;
 mod current_dynamics;
-pub mod differentiator;
+mod differentiator;
 mod fail_safe;
 mod frame;
 mod law;
@@ -52,7 +52,7 @@ mod validation;
 pub use command::{DamperCommand, DamperEstimate};
 pub use config::{ConfigError, ControllerConfig, SensingConfig};
 pub use controller::Controller;
-pub use current_dynamics::{CurrentDynamics, CurrentDynamicsConfig};
+pub use current_dynamics::CurrentDynamicsConfig;
 pub use differentiator::DifferentiatorConfig;
 pub use fail_safe::{DamperFaults, DamperMode, FailSafeConfig};
 pub use frame::{DamperSignals, Frame, LEADING_LEFT, LEADING_RIGHT, TRAILING_LEFT, TRAILING_RIGHT};
@@ -60,6 +60,5 @@ pub use law::{
     Demand, GroundhookGains, LawConfig, LawInputs, NsfGains, NsvGains, OnOffGains, PassiveOnGains,
     RequiredSignals, SkyhookGains, ViscousGains,
 };
-pub use observer::{InternalVelocity, StateEstimator, StateSource};
-pub use tracking::{Tracked, TrackingState, track_force};
-pub use validation::{Debounce, FaultFlags, SignalLimits, SignalValidator, Validated};
+pub use observer::{InternalVelocity, StateSource};
+pub use validation::{FaultFlags, SignalLimits};

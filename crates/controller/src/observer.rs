@@ -60,7 +60,7 @@ impl<T: Real> StateEstimator<T> {
     /// Internal velocity `ẏ` (m/s) from measured displacement `x` (m) and force `f` (N); slaves
     /// the observer to the measurement.
     #[inline]
-    pub fn from_force(
+    pub fn update_from_force(
         &mut self,
         params: &VepParams<T>,
         coefficients: &DifferentiatorCoefficients<T>,
@@ -87,7 +87,7 @@ impl<T: Real> StateEstimator<T> {
     /// (m) with the current applied over the last tick (A) and velocity amplitude `vm` (m/s).
     /// An observer without a valid state starts at rest at `y = x` (force `f0`).
     #[inline]
-    pub fn from_model(
+    pub fn update_from_model(
         &mut self,
         params: &VepParams<T>,
         displacement: T,
@@ -147,11 +147,6 @@ impl<T: Real> StateEstimator<T> {
     pub fn invalidate_model(&mut self) {
         self.model_valid = false;
     }
-
-    /// The observer's force estimate at displacement `x` (m): `k (x − y) + f0`, N.
-    pub fn model_force(&self, params: &VepParams<T>, displacement: T) -> T {
-        self.model.force_at(params, displacement)
-    }
 }
 
 #[cfg(test)]
@@ -176,17 +171,17 @@ mod tests {
             let input =
                 DamperInput { displacement: x, current: 1.2, velocity_amplitude: 0.004 * omega };
             let out = step(&p, &mut plant, input, dt).unwrap();
-            let ydot = estimator.from_force(&p, &coefficients, x, out.force);
+            let ydot = estimator.update_from_force(&p, &coefficients, x, out.force);
             if k > 1000 {
                 err2 += (ydot - out.internal_velocity).powi(2);
                 ref2 += out.internal_velocity.powi(2);
                 let mut observer = estimator;
                 let next_x = 0.004 * (omega * (k + 1) as f64 * dt).sin();
-                observer.from_model(&p, next_x, 1.2, 0.004 * omega, dt).unwrap();
+                observer.update_from_model(&p, next_x, 1.2, 0.004 * omega, dt).unwrap();
                 let mut truth = plant;
                 let next = DamperInput { displacement: next_x, ..input };
                 let truth_force = step(&p, &mut truth, next, dt).unwrap().force;
-                pred_err = pred_err.max((observer.model_force(&p, next_x) - truth_force).abs());
+                pred_err = pred_err.max((observer.model.force_at(&p, next_x) - truth_force).abs());
             }
         }
         let relative = (err2 / ref2).sqrt();

@@ -158,11 +158,6 @@ impl<T: Real> Default for SignalValidator<T> {
 }
 
 impl<T: Real> SignalValidator<T> {
-    /// Whether the signal is currently tripped.
-    pub fn is_tripped(&self) -> bool {
-        self.tripped
-    }
-
     /// Checks one sample taken `dt` s after the previous one.
     #[inline]
     pub fn check(
