@@ -41,10 +41,72 @@ fn damper_model() -> f32 {
         + if valid && dissipative { 1.0 } else { 0.0 }
 }
 
+/// Exercises the controller: config validation, every law's demand, the 4-damper tick with
+/// force feedback, observer and current dynamics, faults and reset.
+fn controller_core() -> f32 {
+    use controller::{
+        Controller, ControllerConfig, CurrentDynamicsConfig, FaultFlags, Frame, LawConfig,
+        LawInputs, NsfGains, SensingConfig, SignalLimits, StateSource,
+    };
+    let config: ControllerConfig<f32> = black_box(ControllerConfig::default());
+    let mut sum = if config.validate().is_ok() { 1.0 } else { 0.0 };
+    let inputs = LawInputs {
+        relative_displacement: black_box(0.002),
+        relative_velocity: black_box(0.05),
+        body_velocity: 0.03,
+        body_acceleration: -0.4,
+        bogie_velocity: 0.01,
+    };
+    let law = black_box(LawConfig::Nsf(NsfGains::default()));
+    sum += law.ideal_force(&inputs).unwrap_or(0.0);
+    if law.validate(2.0).is_ok() && law.required_signals().body_velocity {
+        sum += 1.0;
+    }
+    if let controller::Demand::Force(force) = law.demand(&inputs) {
+        sum += force;
+    }
+    let observer = ControllerConfig {
+        sensing: SensingConfig { state_source: StateSource::Observer, ..SensingConfig::default() },
+        current_dynamics: CurrentDynamicsConfig {
+            slew_rate: Some(50.0),
+            time_constant: Some(5e-3),
+        },
+        fail_safe: controller::FailSafeConfig {
+            force: SignalLimits::new(-1e4, 1e4, 1e6, 50),
+            ..controller::FailSafeConfig::default()
+        },
+        ..config
+    };
+    for config in [config, observer] {
+        let Ok(mut controller) = Controller::<f32, 4>::new(config) else {
+            continue;
+        };
+        let mut frame = Frame::<f32, 4>::new(black_box(1e-3));
+        for k in 0..8 {
+            for damper in frame.dampers.iter_mut() {
+                damper.displacement = Some(black_box(1e-4 * k as f32));
+                damper.force = Some(black_box(-258.9 + 50.0 * k as f32));
+            }
+            frame.dampers[3].force = None;
+            for command in controller.tick(&frame) {
+                sum +=
+                    command.current + command.achieved_force + command.estimate.internal_velocity;
+                if command.faults.any() && command.faults.force.contains(FaultFlags::MISSING) {
+                    sum += f32::from(command.faults.force.union(FaultFlags::STALE).bits());
+                }
+            }
+        }
+        sum += controller.config().damper.current_max;
+        controller.reset();
+    }
+    sum
+}
+
 /// Entry point for the bare-metal link (no runtime crate: the probe is linked, never run).
 #[unsafe(no_mangle)]
 pub extern "C" fn _start() -> ! {
     black_box(damper_model());
+    black_box(controller_core());
     loop {
         core::hint::spin_loop();
     }
