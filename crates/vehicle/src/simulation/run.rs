@@ -143,11 +143,24 @@ fn run<C: DamperController>(
     // The leading wheelset starts one vehicle length into the track: every wheelset is on it.
     let lead_start = spacing.vehicle_length_m();
     let speed = config.speed_m_s;
-    let rails = |t: f64| {
+    let rails_at = |t: f64| {
         spacing.distances_m(lead_start + speed * t).map(|s| {
             let r = track.lateral(s);
             [r.left, r.right]
         })
+    };
+    // RK4 asks for the rails at t, t + dt/2 (twice) and t + dt, and the next step again at its t:
+    // remembering the last two times halves the track lookups.
+    let memory = core::cell::Cell::new([(f64::NAN, [[0.0; 2]; 4]); 2]);
+    let rails = |t: f64| {
+        let mut slots = memory.get();
+        if let Some((_, value)) = slots.iter().find(|(time, _)| *time == t) {
+            return *value;
+        }
+        let value = rails_at(t);
+        slots = [slots[1], (t, value)];
+        memory.set(slots);
+        value
     };
 
     // Static equilibrium: the MR dampers' offset force f0 (all four act alike on the body)

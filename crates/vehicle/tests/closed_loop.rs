@@ -1,0 +1,128 @@
+//! The 15-DOF closed loop: reproducibility, step convergence, actuator plumbing, logs.
+
+use controller::{LawConfig, ViscousGains};
+use vehicle::lateral::dof;
+use vehicle::signal::rms;
+use vehicle::simulation::{
+    SimulationConfig, SimulationError, SimulationResult, Suspension, simulate, write_mcap,
+};
+use vehicle::track::{RandomTrack, Sinusoid, TrackConfig};
+
+fn short(suspension: &str, seconds: f64) -> SimulationConfig {
+    SimulationConfig {
+        suspension: Suspension::preset(suspension).unwrap(),
+        duration_s: seconds,
+        ..SimulationConfig::default()
+    }
+}
+
+#[test]
+fn identical_seed_gives_a_bit_identical_run() {
+    let config = short("clipped-nsv", 3.0);
+    let (a, b) = (simulate(&config).unwrap(), simulate(&config).unwrap());
+    assert_eq!(a.record, b.record, "same seed, same run, bit for bit");
+    let other = SimulationConfig {
+        track: TrackConfig::Random(RandomTrack { seed: 2, ..RandomTrack::default() }),
+        ..config
+    };
+    let c = simulate(&other).unwrap();
+    assert_ne!(a.record.acceleration(dof::BODY_LATERAL), c.record.acceleration(dof::BODY_LATERAL));
+}
+
+/// RMS car-body acceleration at the 1 ms plant step within 1 % of a 0.1 ms step, for the passive
+/// vehicle and with four MR dampers in closed loop (controller at 1 kHz in both).
+#[test]
+fn one_millisecond_step_converges_to_a_tenth() {
+    for suspension in ["passive", "clipped-nsv", "nsf"] {
+        let coarse = short(suspension, 6.0);
+        let fine = SimulationConfig { dt_s: 1e-4, ..coarse.clone() };
+        let (c, f) = (simulate(&coarse).unwrap(), simulate(&fine).unwrap());
+        for (i, name) in [(dof::BODY_LATERAL, "lateral"), (dof::BODY_YAW, "yaw")] {
+            let (rc, rf) = (rms(c.record.acceleration(i)), rms(f.record.acceleration(i)));
+            let error = (rc - rf).abs() / rf;
+            eprintln!(
+                "{suspension} {name}: rms {rc:.5} (1 ms) vs {rf:.5} (0.1 ms), {:.3} %",
+                100.0 * error
+            );
+            assert!(error < 0.01, "{suspension} {name}: {:.3} % apart", 100.0 * error);
+        }
+    }
+}
+
+/// Ideal actuators realising `f = c_sy Δ̇` are the hydraulic dampers: the actuator path, its
+/// sign and the `c_sy = 0` switch agree with the plant's built-in damping.
+#[test]
+fn ideal_viscous_actuators_reproduce_the_hydraulic_dampers() {
+    let hydraulic = short("passive", 4.0);
+    let c_sy = hydraulic.vehicle.secondary_lateral_damping;
+    let active = SimulationConfig {
+        suspension: Suspension::Active { law: LawConfig::Viscous(ViscousGains { damping: c_sy }) },
+        ..hydraulic.clone()
+    };
+    let (h, a) = (simulate(&hydraulic).unwrap(), simulate(&active).unwrap());
+    let lateral = |r: &SimulationResult| rms(r.record.acceleration(dof::BODY_LATERAL));
+    assert!((lateral(&h) - lateral(&a)).abs() < 1e-9 * lateral(&h));
+    let force = |r: &SimulationResult| rms(r.record.damper(0, 2));
+    assert!((force(&h) - force(&a)).abs() < 1e-6 * force(&h));
+}
+
+/// The MR vehicle starts at the static equilibrium of the dampers' offset force `f0`: on a
+/// perfect track nothing moves.
+#[test]
+fn mr_vehicle_on_ideal_track_stays_at_rest() {
+    let config = SimulationConfig { track: TrackConfig::Ideal {}, ..short("passive-off", 2.0) };
+    let result = simulate(&config).unwrap();
+    let body = result.record.acceleration(dof::BODY_LATERAL);
+    let max = body.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    assert!(max < 1e-9, "car body accelerates by {max} m/s² on a perfect track");
+}
+
+/// Every sample of every signal group reaches the MCAP file and reads back.
+#[test]
+fn mcap_log_reads_back_with_every_channel_and_sample() {
+    let result = simulate(&short("nsf", 1.0)).unwrap();
+    let path = std::env::temp_dir().join(format!("mrtrain-test-{}.mcap", std::process::id()));
+    let written = write_mcap(&result.record, "nsf", &path).unwrap();
+    let log = telemetry::read_log(&path).unwrap();
+    let counts = log.message_counts();
+    let samples = result.record.len();
+    for group in ["carbody", "trucks", "wheelsets", "floor", "dampers"] {
+        assert_eq!(counts.get(&format!("/nsf/{group}")), Some(&samples), "{group}: {counts:?}");
+    }
+    assert_eq!(written as usize, 5 * samples);
+    let first = &log.topic("/nsf/dampers")[0];
+    assert_eq!(first.value["ll_force"].as_f64().unwrap(), result.record.damper(0, 2)[0]);
+    std::fs::remove_file(path).ok();
+}
+
+#[test]
+fn bad_configurations_name_the_field() {
+    let cases: Vec<(SimulationConfig, &str)> = vec![
+        (SimulationConfig { speed_m_s: 0.0, ..Default::default() }, "speed_m_s"),
+        (SimulationConfig { dt_s: -1e-3, ..Default::default() }, "dt_s"),
+        (SimulationConfig { control_period_s: 1.5e-3, ..Default::default() }, "control_period_s"),
+        (
+            SimulationConfig {
+                vehicle: vehicle::lateral::LateralParams { body_mass: -1.0, ..Default::default() },
+                ..Default::default()
+            },
+            "body_mass",
+        ),
+        (
+            SimulationConfig {
+                track: TrackConfig::Sinusoid(Sinusoid {
+                    amplitude_m: 1e-3,
+                    wavelength_m: -5.0,
+                    start_m: 0.0,
+                }),
+                ..Default::default()
+            },
+            "wavelength_m",
+        ),
+    ];
+    for (config, field) in cases {
+        let error = simulate(&config).unwrap_err();
+        assert!(error.to_string().contains(field), "{field}: {error}");
+        assert!(!matches!(error, SimulationError::External(_)));
+    }
+}
