@@ -52,6 +52,34 @@
 //! | 46 + 20·d | 2 | `u16` | damper `d`: fault bits, bit `s` = signal `s` flagged, bit 5 = bad `dt` |
 //! | 108 | 4 | `u32` | CRC-32 of bytes 0..108 |
 //!
+//! ## Use from a HIL client (the vehicle simulator)
+//!
+//! ```
+//! use controller::DamperSignals;
+//! use ecu::protocol::{COMMAND_FRAME_LEN, CommandFrame, LinkStatus, SENSOR_FRAME_LEN, SensorFrame};
+//!
+//! // Simulator side: one frame per control step, sequence = step index, time in ns.
+//! let mut frame = SensorFrame::new(42, 42_000_000);
+//! frame.dampers[0] = DamperSignals { displacement: Some(0.003), force: Some(850.0), ..Default::default() };
+//! let mut tx = [0u8; SENSOR_FRAME_LEN];
+//! let datagram: &[u8] = frame.encode(&mut tx).unwrap(); // send this to the ECU
+//! # let reply = {
+//! #     let mut c = [0u8; COMMAND_FRAME_LEN];
+//! #     let cmd = CommandFrame { sequence: 0, timestamp_ns: 0, echo_sequence: 42,
+//! #         status: LinkStatus::default(),
+//! #         dampers: [ecu::protocol::DamperOutput::safe(0.0, ecu::protocol::OutputMode::SafeCurrent); 4] };
+//! #     cmd.encode(&mut c).unwrap().to_vec()
+//! # };
+//! # assert_eq!(datagram.len(), SENSOR_FRAME_LEN);
+//! // … and for the reply datagram `reply`:
+//! let command = CommandFrame::decode(&reply).unwrap();
+//! // In lock-step, the answer to this step echoes its sequence number and carries a new output.
+//! if command.echo_sequence == 42 && !command.status.contains(LinkStatus::NO_NEW_FRAME) {
+//!     let currents: [f64; 4] = command.currents(); // A, apply to the dampers ll, lr, tl, tr
+//!     # assert_eq!(currents, [0.0; 4]);
+//! }
+//! ```
+//!
 //! Decoding checks, in order: length ≥ header, magic, version, type, length field = expected
 //! size = slice length, CRC, then (for [`SensorFrame::decode`] and [`CommandFrame::decode`]) that
 //! every present value is finite (NaN desired forces excepted), naming the first bad field.

@@ -145,7 +145,10 @@ fn fault_injection_through_the_socket_and_a_finished_log_on_sigterm() {
     let commands = log.topic("/ecu/commands");
     let k = commands
         .iter()
-        .position(|m| m.value["status"].as_u64().unwrap() & u64::from(LinkStatus::TIMEOUT.0) != 0)
+        .position(|m| {
+            m.log_time > last_good
+                && m.value["status"].as_u64().unwrap() & u64::from(LinkStatus::TIMEOUT.0) != 0
+        })
         .unwrap();
     let (t_fault, t_before) = (commands[k].log_time, commands[k - 1].log_time);
     assert!(t_fault - last_good > 50_000_000);
