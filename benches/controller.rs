@@ -5,7 +5,9 @@
 //! The frames replay a realistic 1 kHz record: per damper a 1.3 Hz + 4.1 Hz displacement with
 //! its own phase, and the force a 1.2 A mr-model damper produces along it.
 
-use controller::{Controller, ControllerConfig, Frame, SensingConfig, StateSource};
+use controller::{
+    Controller, ControllerConfig, Frame, InternalVelocity, SensingConfig, StateSource,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
 use mr_model::{DamperInput, DamperState, Real, VepParams, real, step};
 use std::hint::black_box;
@@ -64,6 +66,13 @@ fn benches(c: &mut Criterion) {
         c,
         "controller tick, 4 dampers, clipped NSV, force feedback (f32)",
         SensingConfig::default(),
+    );
+    let present =
+        SensingConfig { internal_velocity: InternalVelocity::Present, ..SensingConfig::default() };
+    tick::<f64>(
+        c,
+        "controller tick, 4 dampers, clipped NSV, force feedback, present ydot (f64)",
+        present,
     );
     let observer =
         SensingConfig { state_source: StateSource::Observer, ..SensingConfig::default() };
