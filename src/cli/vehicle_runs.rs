@@ -56,6 +56,10 @@ pub struct CompareArgs {
     /// Do not write time series (CSV/MCAP), only the summary.
     #[arg(long)]
     summary_only: bool,
+    /// Repeat the comparison on several random-track seeds (comma-separated) and report each
+    /// seed's ratios to the reference with their mean and standard deviation (summary only).
+    #[arg(long, value_delimiter = ',', conflicts_with = "seed")]
+    seeds: Vec<u64>,
 }
 
 /// `mrtrain simulate`.
@@ -184,6 +188,9 @@ pub fn compare(args: CompareArgs) -> Result<(), CliError> {
     let base = args.options.config()?;
     if args.suspensions.is_empty() {
         return Err(CliError::input("--suspensions: name at least one suspension"));
+    }
+    if !args.seeds.is_empty() {
+        return compare_seeds(&args, &base);
     }
     let configs: Vec<(String, SimulationConfig)> = args
         .suspensions
@@ -577,4 +584,100 @@ pub fn quarter_car(args: QuarterCarArgs) -> Result<(), CliError> {
         result.max_acceleration
     )
     .map_err(CliError::output)
+}
+
+/// Ratios to the reference suspension on each seed, with mean and standard deviation.
+fn compare_seeds(args: &CompareArgs, base: &SimulationConfig) -> Result<(), CliError> {
+    let TrackConfig::Random(random) = &base.track else {
+        return Err(CliError::input(
+            "--seeds applies to a random track; the config's track is not random",
+        ));
+    };
+    let mut configs = Vec::new();
+    for &seed in &args.seeds {
+        for name in &args.suspensions {
+            let track = TrackConfig::Random(vehicle::track::RandomTrack { seed, ..random.clone() });
+            configs.push((
+                format!("{name}@{seed}"),
+                SimulationConfig { suspension: preset(name)?, track, ..base.clone() },
+            ));
+        }
+    }
+    eprintln!(
+        "mrtrain compare: {} suspensions × {} seeds, {}",
+        args.suspensions.len(),
+        args.seeds.len(),
+        describe_track(base)
+    );
+    let results = run_parallel(&configs)?;
+    let per_seed = args.suspensions.len();
+    // ratios[suspension][seed] = (lateral, yaw)
+    let mut ratios = vec![Vec::new(); per_seed];
+    for chunk in results.chunks(per_seed) {
+        let reference = &chunk[0].1.summary;
+        for (k, (_, result, _)) in chunk.iter().enumerate() {
+            let s = &result.summary;
+            ratios[k].push((
+                s.body_lateral_rms / reference.body_lateral_rms,
+                s.body_yaw_rms / reference.body_yaw_rms,
+                s.body_lateral_rms,
+                s.body_yaw_rms,
+            ));
+        }
+    }
+    let stats = |v: &[f64]| {
+        let n = v.len() as f64;
+        let mean = v.iter().sum::<f64>() / n;
+        let sd = if v.len() > 1 {
+            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+        } else {
+            0.0
+        };
+        (mean, sd)
+    };
+    let mut csv = String::from(
+        "suspension,seed,body_lateral_rms_m_s2,body_yaw_rms_rad_s2,body_lateral_ratio,body_yaw_ratio\n",
+    );
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let mut json_rows = Vec::new();
+    writeln!(
+        out,
+        "\nCar-body RMS acceleration ratios to {} over seeds {:?}",
+        args.suspensions[0], args.seeds
+    )
+    .map_err(CliError::output)?;
+    writeln!(
+        out,
+        "{:<16} {:>22} {:>22}   per-seed lateral ratios",
+        "suspension", "lateral ratio (±sd)", "yaw ratio (±sd)"
+    )
+    .map_err(CliError::output)?;
+    for (k, name) in args.suspensions.iter().enumerate() {
+        let lateral: Vec<f64> = ratios[k].iter().map(|r| r.0).collect();
+        let yaw: Vec<f64> = ratios[k].iter().map(|r| r.1).collect();
+        let ((lm, ls), (ym, ys)) = (stats(&lateral), stats(&yaw));
+        let each: Vec<String> = lateral.iter().map(|r| format!("{r:.3}")).collect();
+        writeln!(
+            out,
+            "{name:<16} {lm:>14.3} ± {ls:<5.3} {ym:>14.3} ± {ys:<5.3}   {}",
+            each.join(" ")
+        )
+        .map_err(CliError::output)?;
+        for (seed, r) in args.seeds.iter().zip(&ratios[k]) {
+            csv.push_str(&format!("{name},{seed},{:.6e},{:.6e},{:.4},{:.4}\n", r.2, r.3, r.0, r.1));
+        }
+        json_rows.push(serde_json::json!({"suspension": name, "lateral_ratio_mean": lm, "lateral_ratio_sd": ls, "yaw_ratio_mean": ym, "yaw_ratio_sd": ys, "lateral_ratios": lateral, "yaw_ratios": yaw}));
+    }
+    writeln!(out, "thesis Table 5.5: clipped-nsv 0.510 / 0.515, nsf 0.518 / 0.523 (lateral / yaw)")
+        .map_err(CliError::output)?;
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| CliError::run(format!("cannot create {}: {e}", args.out.display())))?;
+    std::fs::write(args.out.join("seeds.csv"), csv)
+        .map_err(|e| CliError::run(format!("writing seeds.csv: {e}")))?;
+    if args.options.json {
+        writeln!(out, "{}", serde_json::json!({ "seeds": args.seeds, "runs": json_rows }))
+            .map_err(CliError::output)?;
+    }
+    Ok(())
 }
