@@ -1,6 +1,6 @@
 # Type stubs of the Rust extension `mrtrain._native` (crates/pybind), written by hand and
 # checked against the runtime signatures by python/tests/test_stubs.py. SI units throughout.
-from typing import Final, Mapping, Optional, SupportsFloat, Tuple, Union
+from typing import Final, Mapping, Optional, SupportsFloat, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -8,6 +8,45 @@ import numpy.typing as npt
 # A real-valued argument: a number, or a 1-d array/sequence of numbers (float, int or bool).
 _Real = Union[SupportsFloat, npt.ArrayLike]
 _Float1d = npt.NDArray[np.float64]
+
+__all__ = [
+    "__version__",
+    "DamperParams",
+    "Damper",
+    "HysteresisLoop",
+    "simulate_damper",
+    "estimate_velocity_amplitude",
+    "hysteresis_loop",
+    "inverse_current",
+    "passive_off_force",
+    "is_dissipative",
+    "velocity_amplitude",
+    "internal_state_from_force",
+    "ComfortIndex",
+    "LateralComfort",
+    "ContinuousComfort",
+    "SperlingIndex",
+    "weight",
+    "weighting_magnitude",
+    "window_rms",
+    "n_mv",
+    "lateral_comfort",
+    "continuous_comfort",
+    "sperling",
+    "welch_psd",
+    "sample_rate_from_time",
+    "Controller",
+    "Command",
+    "ControllerRun",
+    "MODE_FORCE_FEEDBACK",
+    "MODE_OBSERVER",
+    "MODE_OBSERVER_TAKEOVER",
+    "MODE_SAFE_CURRENT",
+    "SATURATION_NONE",
+    "SATURATION_AT_ZERO_CURRENT",
+    "SATURATION_AT_MAX_CURRENT",
+    "SATURATION_NO_AUTHORITY",
+]
 
 __version__: Final[str]
 
@@ -20,11 +59,12 @@ MODE_OBSERVER: Final[int]
 MODE_OBSERVER_TAKEOVER: Final[int]
 MODE_SAFE_CURRENT: Final[int]
 
+@final
 class DamperParams:
     """VEP damper parameters (thesis Table 4.2 in SI); omitted keywords keep the CRH3 defaults."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         *,
         stiffness: Optional[float] = None,
         damping_passive: Optional[float] = None,
@@ -38,7 +78,7 @@ class DamperParams:
         slope_decay: Optional[float] = None,
         force_offset: Optional[float] = None,
         current_max: Optional[float] = None,
-    ) -> None: ...
+    ) -> DamperParams: ...
     @property
     def stiffness(self) -> float:
         """Pre-yield (Maxwell spring) stiffness `k`, N/m."""
@@ -81,14 +121,15 @@ class DamperParams:
     @staticmethod
     def from_toml(text: str) -> DamperParams: ...
     def to_toml(self) -> str: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
 
+@final
 class Damper:
     """One damper with its own state, stepped sample by sample; starts relaxed."""
 
-    def __init__(
-        self, params: Optional[DamperParams] = None, initial_displacement: float = 0.0
-    ) -> None: ...
+    def __new__(
+        cls, params: Optional[DamperParams] = None, initial_displacement: float = 0.0
+    ) -> Damper: ...
     def step(
         self, displacement: float, current: float, velocity_amplitude: float, dt: float
     ) -> float: ...
@@ -102,6 +143,7 @@ class Damper:
     @property
     def params(self) -> DamperParams: ...
 
+@final
 class HysteresisLoop:
     """Last cycle of a sinusoid test: arrays t (s), x (m), v (m/s), force (N) and a summary."""
 
@@ -159,6 +201,7 @@ def internal_state_from_force(
 
 # --- ride comfort (crates/ride-comfort) ---------------------------------------------------------
 
+@final
 class ComfortIndex:
     """UIC 513 / EN 12299 N_MV of a 3-axis record (a_P95 in m/s²)."""
 
@@ -175,6 +218,7 @@ class ComfortIndex:
     @property
     def rating(self) -> str: ...
 
+@final
 class LateralComfort:
     """Lateral comfort 6 a_YP95 (thesis eq 3.2), a_YP95 in m/s²."""
 
@@ -187,6 +231,7 @@ class LateralComfort:
     @property
     def rating(self) -> str: ...
 
+@final
 class ContinuousComfort:
     """Continuous comfort C_c(t) (m/s²) at times t (s), with its max, mean and 95th percentile."""
 
@@ -201,6 +246,7 @@ class ContinuousComfort:
     @property
     def p95(self) -> float: ...
 
+@final
 class SperlingIndex:
     """Sperling ride index Wz."""
 
@@ -233,6 +279,7 @@ def sample_rate_from_time(t: npt.ArrayLike) -> float: ...
 
 # --- semi-active control (crates/controller) ----------------------------------------------------
 
+@final
 class Command:
     """The command of one tick: current (A), forces (N), codes and the controller's estimates."""
 
@@ -259,6 +306,7 @@ class Command:
     @property
     def internal_velocity(self) -> float: ...
 
+@final
 class ControllerRun:
     """Per-tick arrays of a run (the fields of Command) and the damper force fed back (N)."""
 
@@ -287,10 +335,11 @@ class ControllerRun:
     @property
     def force(self) -> _Float1d: ...
 
+@final
 class Controller:
     """A semi-active controller for one MR damper (law + gains, inverse model, fail-safe)."""
 
-    def __init__(self) -> None: ...
+    def __new__(cls) -> Controller: ...
     @staticmethod
     def passive_off(*, params: Optional[DamperParams] = None) -> Controller: ...
     @staticmethod

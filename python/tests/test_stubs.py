@@ -1,12 +1,16 @@
 """The hand-written stubs `mrtrain/_native.pyi` agree with the extension at runtime: the same
 public names, and for every function, constructor and method the same parameters (names, kinds
-and defaults, read from the runtime's `__text_signature__` via `inspect.signature`)."""
+and defaults, read from the runtime's `__text_signature__` via `inspect.signature`); and mypy's
+`stubtest` finds nothing to report."""
 
 from __future__ import annotations
 
 import ast
 import inspect
+import os
 import pathlib
+import subprocess
+import sys
 from typing import Any, Dict, List, Optional, Tuple
 
 import pytest
@@ -84,6 +88,39 @@ def runtime_names() -> set:
 
 def test_stub_declares_exactly_the_runtime_names() -> None:
     assert set(stub_names()) == runtime_names()
+    declared = next(
+        node.value
+        for node in STUB_TREE.body
+        if isinstance(node, ast.Assign) and getattr(node.targets[0], "id", "") == "__all__"
+    )
+    assert sorted(ast.literal_eval(declared)) == sorted(_native.__all__)
+
+
+def run_mypy(arguments: List[str], cache: pathlib.Path) -> "subprocess.CompletedProcess[str]":
+    """Runs `python -m <arguments>` in the scratch directory `cache` (mypy's cache goes there;
+    the package under test is the installed one)."""
+    return subprocess.run(
+        [sys.executable, "-m", *arguments],
+        capture_output=True,
+        text=True,
+        cwd=cache,
+        env={**os.environ, "MYPY_CACHE_DIR": str(cache / ".mypy_cache")},
+    )
+
+
+def test_mypy_stubtest_is_clean(tmp_path: pathlib.Path) -> None:
+    # mypy is in the `test` extra; stubtest imports the installed extension and checks every
+    # stub (signatures, finality, module attributes) against it.
+    pytest.importorskip("mypy", reason="mypy is in the `test` extra: pip install '.[test]'")
+    result = run_mypy(["mypy.stubtest", "mrtrain._native"], tmp_path)
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_package_type_checks_strictly(tmp_path: pathlib.Path) -> None:
+    # The stubs are valid for a type checker and `mrtrain/__init__.py` uses them consistently.
+    pytest.importorskip("mypy", reason="mypy is in the `test` extra: pip install '.[test]'")
+    result = run_mypy(["mypy", "--strict", "-p", "mrtrain"], tmp_path)
+    assert result.returncode == 0, result.stdout + result.stderr
 
 
 def test_package_reexports_every_native_name() -> None:
@@ -118,7 +155,7 @@ def test_class_members_match(name: str) -> None:
     runtime = {m for m in vars(cls) if not m.startswith("_")}
     assert {m for m in members if not m.startswith("_")} == runtime
     for member, function in members.items():
-        if member == "__init__":
+        if member == "__new__":
             assert cls.__text_signature__ is not None, f"{name} has no runtime constructor"
             stub = stub_parameters(function, drop_first=True)
             assert normalise(stub) == runtime_parameters(cls, drop_first=False)
@@ -131,8 +168,9 @@ def test_class_members_match(name: str) -> None:
             assert static == is_static(function), f"{name}.{member}: staticmethod mismatch"
             stub = stub_parameters(function, drop_first=not static)
             assert stub == runtime_parameters(getattr(cls, member), drop_first=not static)
-    if "__init__" not in members:
-        assert getattr(cls, "__text_signature__", None) is None, f"stub of {name} lacks __init__"
+    assert "__init__" not in members, f"{name}: pyo3 classes are built by __new__"
+    if "__new__" not in members:
+        assert getattr(cls, "__text_signature__", None) is None, f"stub of {name} lacks __new__"
 
 
 def test_every_runtime_member_has_a_docstring() -> None:
