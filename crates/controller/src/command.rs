@@ -30,7 +30,8 @@ pub struct DamperCommand<T> {
     pub achieved_force: T,
     /// Whether a non-dissipative request was clipped to passive-off (0 A).
     pub clipped: bool,
-    /// How the inverse model saturated.
+    /// How the inverse model saturated: [`Saturation::AtZeroCurrent`] when clipped,
+    /// [`Saturation::None`] for current laws and in [`DamperMode::SafeCurrent`].
     pub saturation: Saturation,
     /// How the damper was controlled.
     pub mode: DamperMode,

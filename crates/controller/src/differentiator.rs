@@ -19,9 +19,10 @@
 //!
 //! Design figures at the defaults (`f_c = 80 Hz`, `ζ = 1/√2`, `dt = 1 ms`), checked by the tests:
 //! the low-frequency delay is `2ζ/ω` ≈ 2.8 ms for `x̂`, plus `dt/2` per derivative (≈ 3.3 ms for
-//! `v̂`, 3.8 ms for `â`): 3.6° phase lag of `v̂` at 3 Hz, with gain within 0.5 %. Unlike a raw
-//! backward difference (noise gain `√2/dt` ≈ 1414 s⁻¹), white measurement noise of standard
-//! deviation `σ` reaches `v̂` with standard deviation ≈ 280 `σ` s⁻¹ (tested below 350).
+//! `v̂`, 3.8 ms for `â`): 3.6° phase lag of `v̂` at 3 Hz, with gain within 0.5 %. White
+//! measurement noise of standard deviation `σ` reaches `v̂` with standard deviation ≈ 153 `σ` s⁻¹
+//! (a raw backward difference: `√2/dt` ≈ 1414 s⁻¹) and `â` with ≈ 1.6·10⁵ `σ` s⁻² (a raw second
+//! difference: `√6/dt²` ≈ 2.4·10⁶ s⁻²): e.g. 10 µm of LVDT noise gives 1.5 mm/s on `v̂`.
 
 use mr_model::{Real, real};
 
@@ -166,8 +167,8 @@ mod tests {
 
     #[test]
     fn white_noise_is_attenuated_not_amplified() {
-        // Deterministic white noise (xorshift, uniform with σ = 1/√3): v̂ std / σ < 350 s⁻¹,
-        // against √2/dt ≈ 1414 s⁻¹ for the raw backward difference.
+        // Deterministic white noise (xorshift, uniform with σ = 1/√3): v̂ std / σ ≈ 153 s⁻¹ (the
+        // filter's noise bandwidth), against √2/dt ≈ 1414 s⁻¹ for the raw backward difference.
         let coefficients = DifferentiatorCoefficients::new(&DifferentiatorConfig::default(), 1e-3);
         let mut d = Differentiator::default();
         let mut seed = 0x9E37_79B9_7F4A_7C15_u64;
@@ -184,8 +185,7 @@ mod tests {
             }
         }
         let ratio = (sum_squares / (n - 1001) as f64).sqrt() / (1.0 / 3.0_f64).sqrt();
-        assert!(ratio < 350.0, "noise gain {ratio}");
-        assert!(ratio > 100.0, "noise gain {ratio} implausibly low: filter not differentiating");
+        assert!((ratio - 153.0).abs() < 8.0, "noise gain {ratio}");
     }
 
     #[test]

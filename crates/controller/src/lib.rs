@@ -33,6 +33,25 @@
 //! # Ok::<(), controller::ConfigError>(())
 //! ```
 //!
+//! Per damper and tick ([`Controller::tick`]):
+//!
+//! 1. **Validate** the displacement, the force (with the force sensor) and the absolute signals
+//!    the law needs: range, rate, stale, NaN, missing ([`SignalLimits`], [`FaultFlags`]).
+//! 2. **Differentiate** the LVDT: `v̂`, `ẍ̂` by a 2nd-order state-variable filter (80 Hz
+//!    Butterworth, ≈ 3.3 ms delay on `v̂`; [`DifferentiatorConfig`]), `vm = √(ẋ² − ẍx)` with an
+//!    optional hold.
+//! 3. **Internal state**: `y = x − (f − f0)/k` from the force sensor (`ẏ = ẋ − ḟ/k` through the
+//!    same filter) or the forward-model observer ([`StateSource`]); by default `ẏ` is then
+//!    predicted for the end of the coming tick by one forward-model step
+//!    ([`InternalVelocity::Predicted`]).
+//! 4. **Law** → desired force or current ([`LawConfig::demand`]).
+//! 5. **Track**: non-dissipative (`f · v ≤ 0`) → 0 A (clipped); else the mr-model inverse, saturated
+//!    to `[0, i_max]`.
+//! 6. **Shape** the current (optional slew limit and lag, [`CurrentDynamicsConfig`]).
+//!
+//! A fault sends the damper to the safe current in the same tick ([`FailSafeConfig`]); a force
+//! fault hands it to the observer instead when `observer_fallback` is set.
+//!
 //! For the fully active reference cases a simulator evaluates a law's unclipped force directly
 //! with [`LawConfig::ideal_force`] on true states.
 #![cfg_attr(not(any(feature = "std", test)), no_std)]
