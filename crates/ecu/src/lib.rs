@@ -14,6 +14,7 @@
 //! - [`transport`]: UDP and stdin/stdout.
 //! - [`run`]: the fixed-rate (or lock-step) loop, timing and the watchdog.
 //! - [`log`]: the logging thread and its MCAP channels.
+//! - [`hil`]: the vehicle side of a lock-step HIL link ([`hil::HilClient::exchange`]).
 //!
 //! The library and binary contain no unsafe code (`unsafe_code` is `deny` here only so that the
 //! allocation-counting test may implement `GlobalAlloc`).
@@ -22,6 +23,7 @@
 
 pub mod config;
 pub mod engine;
+pub mod hil;
 pub mod log;
 pub mod protocol;
 pub mod run;

@@ -122,7 +122,8 @@ fn ticks_do_not_allocate() {
     drop(ecu);
     logger.finish().unwrap();
     // The faults really happened: the log has the events.
-    let log = telemetry::read_log(&log).unwrap();
+    let path = log;
+    let log = telemetry::read_log(&path).unwrap();
     let events: Vec<String> =
         log.topic("/ecu/events").iter().map(|m| m.value["message"].to_string()).collect();
     for needle in
@@ -131,4 +132,5 @@ fn ticks_do_not_allocate() {
         assert!(events.iter().any(|e| e.contains(needle)), "{needle} not in {events:#?}");
     }
     assert_eq!(stats.ticks, 1200);
+    std::fs::remove_file(&path).unwrap();
 }

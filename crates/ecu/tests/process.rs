@@ -7,8 +7,9 @@ use std::io::{Read, Write};
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
-use common::{EcuProcess, sensor_bytes, signals, start_ecu, temp_path};
+use common::{EcuProcess, sensor_bytes, signals, start_ecu, start_ecu_answering_sender, temp_path};
 use controller::{Controller, ControllerConfig, Frame};
+use ecu::hil::HilClient;
 use ecu::protocol::{CommandFrame, LinkStatus, OutputMode, SENSOR_FRAME_LEN, SensorFrame};
 
 fn all_link_safe(c: &CommandFrame) -> bool {
@@ -101,7 +102,8 @@ fn fault_injection_through_the_socket_and_a_finished_log_on_sigterm() {
     let status = ecu.terminate();
     assert!(status.success(), "{status:?}");
 
-    let log = telemetry::read_log(&log).unwrap();
+    let log_path = log;
+    let log = telemetry::read_log(&log_path).unwrap();
     let counts = log.message_counts();
     for topic in
         ["/ecu/sensors", "/ecu/commands", "/ecu/desired_force", "/ecu/timing", "/ecu/events"]
@@ -154,6 +156,7 @@ fn fault_injection_through_the_socket_and_a_finished_log_on_sigterm() {
     assert!(t_fault - last_good > 50_000_000);
     assert!(t_before - last_good <= 50_000_000);
     assert!(t_fault - last_good <= 50_000_000 + (t_fault - t_before));
+    std::fs::remove_file(&log_path).unwrap();
 }
 
 #[test]
@@ -163,22 +166,31 @@ fn lock_step_currents_equal_the_in_process_controller() {
         "[timing]\nlock_step = true\nwatchdog = 5.0\n[link]\ntimeout = 1.0\n[log]\npath = {:?}\n",
         log.display().to_string()
     );
-    let ecu = start_ecu("lockstep", &toml, &[]);
+    // No `--peer`: the ECU answers whoever sent the frame, here the HIL client.
+    let ecu = start_ecu_answering_sender("lockstep", &toml);
+    let mut client =
+        HilClient::connect("127.0.0.1:0".parse().unwrap(), ecu.ecu, Duration::from_secs(2))
+            .unwrap();
     let mut reference = Controller::<f64, 4>::new(ControllerConfig::default()).unwrap();
     let n = 2000;
     for s in 0..n {
-        ecu.send(&sensor_bytes(s));
-        let answer = *ecu.until_echo(s).last().unwrap();
+        let frame = SensorFrame {
+            sequence: s,
+            timestamp_ns: u64::from(s) * 1_000_000,
+            dampers: signals(u64::from(s)),
+        };
+        let answer = client.exchange(&frame).unwrap();
         let expected = reference.tick(&Frame { dt: 1e-3, dampers: signals(u64::from(s)) });
         for (got, want) in answer.dampers.iter().zip(&expected) {
             assert_eq!(got.current.to_bits(), want.current.to_bits(), "frame {s}");
         }
     }
     assert!(ecu.terminate().success());
-    let log = telemetry::read_log(&log).unwrap();
-    assert_eq!(log.message_counts()["/ecu/sensors"], n as usize);
+    let contents = telemetry::read_log(&log).unwrap();
+    assert_eq!(contents.message_counts()["/ecu/sensors"], n as usize);
     // Lock-step has no wall-clock deadline: lateness is 0 by definition.
-    assert!(log.topic("/ecu/timing").iter().all(|m| m.value["lateness_ns"] == 0));
+    assert!(contents.topic("/ecu/timing").iter().all(|m| m.value["lateness_ns"] == 0));
+    std::fs::remove_file(&log).unwrap();
 }
 
 #[test]
@@ -211,6 +223,7 @@ fn stdio_pipe_in_lock_step_ends_cleanly_at_end_of_input() {
     child.stdout.take().unwrap().read_to_end(&mut out).unwrap();
     writer.join().unwrap();
     assert!(child.wait().unwrap().success());
+    std::fs::remove_file(&config).unwrap();
     let commands: Vec<CommandFrame> =
         out.chunks(112).map(|c| CommandFrame::decode(c).unwrap()).collect();
     let mut reference = Controller::<f64, 4>::new(ControllerConfig::default()).unwrap();
@@ -234,6 +247,7 @@ fn config_error(toml: &str) -> (Option<i32>, String) {
         .arg(&path)
         .output()
         .unwrap();
+    std::fs::remove_file(&path).unwrap();
     (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
 }
 

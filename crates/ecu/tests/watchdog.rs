@@ -42,4 +42,5 @@ fn a_stalled_heartbeat_raises_one_fatal_event_per_stall() {
     assert_eq!(events.len(), 1);
     assert_eq!(events[0].value["level"], 5, "FATAL");
     assert!(events[0].value["message"].as_str().unwrap().starts_with("watchdog: no tick for"));
+    std::fs::remove_file(&path).unwrap();
 }

@@ -51,19 +51,32 @@ pub struct EcuProcess {
     pub child: Child,
     pub peer: UdpSocket,
     pub ecu: SocketAddr,
+    config: PathBuf,
 }
 
 /// Writes `toml` to a file and starts the binary on 127.0.0.1 with an ephemeral port, commands
 /// to the test's own socket; waits (≤ 10 s) for its "listening" line to learn the port.
 pub fn start_ecu(name: &str, toml: &str, extra: &[&str]) -> EcuProcess {
+    spawn(name, toml, extra, true)
+}
+
+/// As [`start_ecu`] but without `--peer`: the ECU answers the sender of each frame.
+pub fn start_ecu_answering_sender(name: &str, toml: &str) -> EcuProcess {
+    spawn(name, toml, &[], false)
+}
+
+fn spawn(name: &str, toml: &str, extra: &[&str], fixed_peer: bool) -> EcuProcess {
     let peer = UdpSocket::bind("127.0.0.1:0").unwrap();
     peer.set_read_timeout(Some(Duration::from_millis(200))).unwrap();
     let config = temp_path(&format!("{name}.toml"));
     std::fs::write(&config, toml).unwrap();
+    let peer_addr = peer.local_addr().unwrap().to_string();
+    let peer_args: &[&str] = if fixed_peer { &["--peer", &peer_addr] } else { &[] };
     let mut child = Command::new(env!("CARGO_BIN_EXE_mrtrain-ecu"))
         .arg("--config")
         .arg(&config)
-        .args(["--bind", "127.0.0.1:0", "--peer", &peer.local_addr().unwrap().to_string()])
+        .args(["--bind", "127.0.0.1:0"])
+        .args(peer_args)
         .args(extra)
         .stdin(Stdio::null())
         .stdout(Stdio::null())
@@ -95,7 +108,7 @@ pub fn start_ecu(name: &str, toml: &str, extra: &[&str]) -> EcuProcess {
             break addr.parse().unwrap();
         }
     };
-    EcuProcess { child, peer, ecu }
+    EcuProcess { child, peer, ecu, config }
 }
 
 impl EcuProcess {
@@ -160,5 +173,6 @@ impl Drop for EcuProcess {
     fn drop(&mut self) {
         let _ = self.child.kill();
         let _ = self.child.wait();
+        let _ = std::fs::remove_file(&self.config);
     }
 }

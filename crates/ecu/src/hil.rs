@@ -1,0 +1,115 @@
+//! The vehicle side of a lock-step hardware-in-the-loop link over UDP: send a sensor frame, wait
+//! for the command that answers it. For the simulator's `--hil udp://HOST:PORT` mode against an
+//! `mrtrain-ecu --lock-step` (which replies to the sender when no `link.peer` is configured).
+//!
+//! A command answers frame `s` when it echoes `s` and is not a repeat ([`LinkStatus::NO_NEW_FRAME`]
+//! clear); commands from the ECU's timeout ticks or answers to older frames are skipped. Give the
+//! ECU a `link.timeout` longer than the simulator's slowest step, or its timeout ticks will fault
+//! the link and the currents will differ from the in-process run.
+
+use std::io;
+use std::net::{SocketAddr, UdpSocket};
+use std::time::{Duration, Instant};
+
+use crate::protocol::{CommandFrame, LinkStatus, SENSOR_FRAME_LEN, SensorFrame};
+use crate::transport::RECV_BUF_LEN;
+
+/// Why an exchange failed.
+#[derive(Debug)]
+pub enum HilError {
+    /// A socket error.
+    Io(io::Error),
+    /// No command answered frame `sequence` within the timeout.
+    Timeout {
+        /// The unanswered frame.
+        sequence: u32,
+    },
+}
+
+impl std::fmt::Display for HilError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Io(e) => write!(f, "HIL link: {e}"),
+            Self::Timeout { sequence } => {
+                write!(f, "HIL link: no command answered frame {sequence}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for HilError {}
+
+impl From<io::Error> for HilError {
+    fn from(e: io::Error) -> Self {
+        Self::Io(e)
+    }
+}
+
+/// A lock-step client: one [`Self::exchange`] per control step. Allocation-free after creation.
+#[derive(Debug)]
+pub struct HilClient {
+    socket: UdpSocket,
+    ecu: SocketAddr,
+    timeout: Duration,
+    tx: [u8; SENSOR_FRAME_LEN],
+    rx: [u8; RECV_BUF_LEN],
+    skipped: u64,
+}
+
+impl HilClient {
+    /// A client bound to `bind` (port 0: any) talking to the ECU at `ecu`, waiting at most
+    /// `timeout` for each answer.
+    pub fn connect(bind: SocketAddr, ecu: SocketAddr, timeout: Duration) -> io::Result<Self> {
+        let socket = UdpSocket::bind(bind)?;
+        socket.set_read_timeout(Some(timeout.max(Duration::from_micros(1))))?;
+        Ok(Self {
+            socket,
+            ecu,
+            timeout,
+            tx: [0; SENSOR_FRAME_LEN],
+            rx: [0; RECV_BUF_LEN],
+            skipped: 0,
+        })
+    }
+
+    /// Sends `frame` and returns the command that answers it; other datagrams are skipped
+    /// (counted in [`Self::skipped`]).
+    pub fn exchange(&mut self, frame: &SensorFrame) -> Result<CommandFrame, HilError> {
+        let bytes =
+            frame.encode(&mut self.tx).ok_or(HilError::Timeout { sequence: frame.sequence })?;
+        self.socket.send_to(bytes, self.ecu)?;
+        let end = Instant::now() + self.timeout;
+        loop {
+            let left = end.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return Err(HilError::Timeout { sequence: frame.sequence });
+            }
+            self.socket.set_read_timeout(Some(left))?;
+            match self.socket.recv_from(&mut self.rx) {
+                Ok((n, from)) if from == self.ecu => match CommandFrame::decode(&self.rx[..n]) {
+                    Ok(c)
+                        if c.echo_sequence == frame.sequence
+                            && !c.status.contains(LinkStatus::NO_NEW_FRAME) =>
+                    {
+                        return Ok(c);
+                    }
+                    _ => self.skipped += 1,
+                },
+                Ok(_) => self.skipped += 1,
+                Err(e)
+                    if matches!(e.kind(), io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut) => {}
+                Err(e) => return Err(e.into()),
+            }
+        }
+    }
+
+    /// Datagrams skipped so far (not an answer to the frame being exchanged).
+    pub fn skipped(&self) -> u64 {
+        self.skipped
+    }
+
+    /// The local address (the ECU replies here).
+    pub fn local_addr(&self) -> io::Result<SocketAddr> {
+        self.socket.local_addr()
+    }
+}
