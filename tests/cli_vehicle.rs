@@ -1,0 +1,145 @@
+//! The CLI as a user meets it: the main job, example configs, and one clear line for bad input.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn mrtrain(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_mrtrain")).args(args).output().expect("run mrtrain")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("mrtrain-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn example(name: &str) -> String {
+    format!("{}/examples/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A failed run prints exactly one `error: …` line naming the problem, exits with 2, and
+/// never shows a panic.
+fn assert_clean_error(output: &Output, mentions: &str) {
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "stderr: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
+    assert_eq!(errors.len(), 1, "{stderr}");
+    assert!(errors[0].contains(mentions), "expected `{mentions}` in: {}", errors[0]);
+}
+
+#[test]
+fn compare_writes_the_table_and_every_file() {
+    let out = scratch("compare");
+    let output = mrtrain(&["compare", "--duration", "6", "--out", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let table = String::from_utf8_lossy(&output.stdout);
+    for row in ["passive ", "passive-off", "clipped-nsv", "nsf"] {
+        assert!(table.contains(row), "{table}");
+    }
+    assert!(table.contains("Table 5.5") && table.contains("Table 5.6"));
+    for file in ["summary.csv", "summary.json", "passive.csv", "nsf.mcap", "clipped-nsv.mcap"] {
+        assert!(out.join(file).is_file(), "{file} missing");
+    }
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert_eq!(summary.lines().count(), 5, "header + four suspensions");
+    std::fs::remove_dir_all(out).ok();
+}
+
+#[test]
+fn every_example_config_runs() {
+    for name in ["crh3-clipped-nsv.toml", "crh3-nsf-chinese-track.toml", "crh3-passive.toml"] {
+        let output =
+            mrtrain(&["simulate", "--config", &example(name), "--duration", "1", "--json"]);
+        assert!(output.status.success(), "{name}: {}", String::from_utf8_lossy(&output.stderr));
+        let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+        assert!(json["summary"]["body_lateral_rms"].as_f64().unwrap() > 0.0, "{name}");
+    }
+    let output = mrtrain(&[
+        "quarter-car",
+        "--config",
+        &example("quarter-car.toml"),
+        "--law",
+        "active-skyhook",
+        "--json",
+    ]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    // SPEC §4: ideal skyhook 50 kN·s/m reduces the steady-state peak acceleration by ~26 %.
+    let reduction = json["acceleration_reduction_percent"].as_f64().unwrap();
+    assert!((reduction - 26.0).abs() < 5.0, "{reduction}");
+}
+
+#[test]
+fn bad_configurations_give_one_clear_error_line() {
+    let dir = scratch("bad");
+    let write = |name: &str, text: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let cases = [
+        (dir.join("missing.toml").to_str().unwrap().to_string(), "cannot read config"),
+        (write("type.toml", "speed_m_s = \"fast\"\n"), "speed_m_s"),
+        (write("mass.toml", "[vehicle]\nbody_mass = -26100.0\n"), "body_mass"),
+        (write("unknown.toml", "speed_kmh = 300\n"), "speed_kmh"),
+        (write("speed.toml", "speed_m_s = 0.0\n"), "speed_m_s"),
+        (
+            write(
+                "law.toml",
+                "[suspension]\nkind = \"mr\"\n[suspension.controller.law.nsv]\nstiffness = 5e3\n",
+            ),
+            "law.stiffness",
+        ),
+    ];
+    for (path, mentions) in &cases {
+        assert_clean_error(&mrtrain(&["simulate", "--config", path]), mentions);
+    }
+    assert_clean_error(&mrtrain(&["simulate", "--speed", "0"]), "--speed");
+    assert_clean_error(&mrtrain(&["simulate", "--suspension", "magic"]), "unknown suspension");
+    assert_clean_error(&mrtrain(&["compare", "--spectrum", "french"]), "--spectrum");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn damper_loop_prints_the_sanity_figures() {
+    let output = mrtrain(&[
+        "damper",
+        "loop",
+        "--freq",
+        "3",
+        "--amp",
+        "0.004",
+        "--current",
+        "2.0",
+        "--summary",
+    ]);
+    assert!(output.status.success());
+    let text = String::from_utf8_lossy(&output.stdout);
+    let values: Vec<f64> =
+        text.lines().nth(1).unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    // SPEC §1: 3291 / −3808 N at 2 A (±3 %); a damper dissipates energy.
+    assert!((values[0] - 3291.0).abs() < 0.03 * 3808.0, "{text}");
+    assert!((values[1] + 3808.0).abs() < 0.03 * 3808.0, "{text}");
+    assert!(values[2] > 0.0);
+    let csv = mrtrain(&[
+        "damper",
+        "loop",
+        "--freq",
+        "3",
+        "--amp",
+        "0.004",
+        "--current",
+        "0.5",
+        "--dt",
+        "1e-3",
+    ]);
+    let rows = String::from_utf8_lossy(&csv.stdout).lines().count();
+    assert_eq!(rows, 1 + 334, "header + one 3 Hz cycle at 1 ms including its start");
+    assert_clean_error(
+        &mrtrain(&["damper", "loop", "--freq", "-3", "--amp", "0.004", "--current", "1"]),
+        "--freq",
+    );
+    let output = mrtrain(&["damper", "loop", "--freq", "3"]);
+    assert_eq!(output.status.code(), Some(2), "missing flags are a usage error");
+}
