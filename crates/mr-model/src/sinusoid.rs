@@ -65,6 +65,27 @@ impl core::fmt::Display for SinusoidTestError {
 #[cfg(feature = "std")]
 impl std::error::Error for SinusoidTestError {}
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refuses_tests_that_do_not_fit_the_sample_counter() {
+        let test = SinusoidTest {
+            frequency: 1.0,
+            amplitude: 1e-3,
+            current: 0.0,
+            cycles: u32::MAX,
+            dt: 1e-6,
+        };
+        assert_eq!(test.validate(), Err(SinusoidTestError::Invalid("cycles")));
+        let test = SinusoidTest { cycles: 0, ..test };
+        assert_eq!(test.validate(), Err(SinusoidTestError::Invalid("cycles")));
+        let test = SinusoidTest { frequency: 3.0, cycles: 2, dt: 1e-3, ..test };
+        assert_eq!(test.validate(), Ok(()));
+    }
+}
+
 impl<T: Real> SinusoidTest<T> {
     /// Samples per cycle, `round(1 / (f dt))`; the step is used as given.
     pub fn samples_per_cycle(&self) -> u32 {
@@ -72,7 +93,8 @@ impl<T: Real> SinusoidTest<T> {
         n.to_u32().unwrap_or(0)
     }
 
-    /// Checks the test fields (frequency, amplitude, dt with ≥ 4 samples per cycle, cycles, current).
+    /// Checks the test fields (frequency, amplitude, dt with ≥ 4 samples per cycle, cycles ≥ 1 with
+    /// fewer than 2³² samples in all, current).
     pub fn validate(&self) -> Result<(), SinusoidTestError> {
         let positive = |v: T| v.is_finite() && v > T::zero();
         if !positive(self.frequency) {
@@ -84,7 +106,7 @@ impl<T: Real> SinusoidTest<T> {
         if !positive(self.dt) || self.samples_per_cycle() < 4 {
             return Err(SinusoidTestError::Invalid("dt"));
         }
-        if self.cycles == 0 {
+        if self.cycles == 0 || self.samples_per_cycle().checked_mul(self.cycles).is_none() {
             return Err(SinusoidTestError::Invalid("cycles"));
         }
         if !self.current.is_finite() {
