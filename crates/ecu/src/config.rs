@@ -215,13 +215,13 @@ impl EcuConfig {
             "in [1e-5, 0.1] s",
         )?;
         if let Some(d) = t.duration {
-            check(d.is_finite() && d > 0.0, "timing.duration", d, "a positive number of seconds")?;
+            check(d.is_finite() && d > 0.0 && d <= 1e9, "timing.duration", d, "in (0, 1e9] s")?;
         }
         check(
-            t.watchdog.is_finite() && t.watchdog >= 2.0 * t.period,
+            t.watchdog.is_finite() && t.watchdog >= 2.0 * t.period && t.watchdog <= 3600.0,
             "timing.watchdog",
             t.watchdog,
-            "at least two periods",
+            "in [2 periods, 3600 s]",
         )?;
         check(
             t.spin.is_finite() && t.spin >= 0.0 && t.spin <= t.period,

@@ -73,6 +73,15 @@ pub enum Record {
         /// Time since the last tick, ns.
         stalled_ns: u64,
     },
+    /// A socket/pipe error (the first of a run of identical ones).
+    IoError {
+        /// Time, ns since start.
+        time_ns: u64,
+        /// `"receive"` or `"send"`.
+        op: &'static str,
+        /// The error's kind.
+        kind: std::io::ErrorKind,
+    },
     /// Start or stop of the loop, with a fixed text.
     Lifecycle {
         /// Time, ns since start.
@@ -436,6 +445,10 @@ impl Writer {
                 let _ =
                     write!(self.text, "watchdog: no tick for {:.3} ms", stalled_ns as f64 * 1e-6);
                 self.event(time_ns, LogLevel::Fatal, line!())
+            }
+            Record::IoError { time_ns, op, kind } => {
+                let _ = write!(self.text, "link I/O error on {op}: {kind} (loop goes on)");
+                self.event(time_ns, LogLevel::Error, line!())
             }
             Record::Lifecycle { time_ns, message } => {
                 self.text.push_str(message);

@@ -153,14 +153,15 @@ fn run(config: &EcuConfig) -> Result<(), String> {
     let dropped = sink.dropped();
     drop(ecu);
     drop(sink);
-    let stats = result.map_err(|e| format!("link: {e}"))?;
+    let stats = result;
     say!(
-        "mrtrain-ecu: stopped after {} ticks, {} datagrams, {} commands, {} overruns, {} skipped deadlines, {} watchdog stalls, {} log records dropped",
+        "mrtrain-ecu: stopped after {} ticks, {} datagrams, {} commands, {} overruns, {} skipped deadlines, {} I/O errors, {} watchdog stalls, {} log records dropped",
         stats.ticks,
         stats.datagrams,
         stats.commands,
         stats.overruns,
         stats.skipped,
+        stats.io_errors,
         stalls,
         dropped
     );

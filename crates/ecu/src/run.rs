@@ -34,6 +34,8 @@ pub struct RunStats {
     pub overruns: u64,
     /// Deadlines skipped because the loop was more than a period late.
     pub skipped: u64,
+    /// Socket/pipe errors (logged once per run of identical errors; the loop goes on).
+    pub io_errors: u64,
 }
 
 /// What one tick saw.
@@ -60,6 +62,7 @@ pub struct Ecu {
     tx: [u8; COMMAND_FRAME_LEN],
     stats: RunStats,
     overrun: bool,
+    last_io_error: Option<(&'static str, io::ErrorKind)>,
 }
 
 impl Ecu {
@@ -83,6 +86,7 @@ impl Ecu {
             tx: [0; COMMAND_FRAME_LEN],
             stats: RunStats::default(),
             overrun: false,
+            last_io_error: None,
         })
     }
 
@@ -102,34 +106,60 @@ impl Ecu {
 
     /// One tick. Free-running (`deadline` given): drains every waiting datagram (at most
     /// [`MAX_DRAIN`]). Lock-step (`deadline` None): waits up to `link.timeout` for one datagram.
-    pub fn step(&mut self, deadline: Option<Instant>) -> io::Result<Step> {
+    /// I/O errors do not end the tick: they are counted and logged, and the link supervision
+    /// sees missing frames (a timeout) as it would on a dead bus.
+    pub fn step(&mut self, deadline: Option<Instant>) -> Step {
         let mut closed = false;
+        let mut io_ok = true;
         let t_start;
         if let Some(deadline) = deadline {
             t_start = Instant::now();
             let now_ns = self.nanos(t_start);
             for _ in 0..MAX_DRAIN {
-                match self.link.try_recv(&mut self.rx)? {
-                    Received::Frame(len) => self.accept(len, now_ns),
-                    Received::Nothing => break,
-                    Received::Closed => {
+                match self.link.try_recv(&mut self.rx) {
+                    Ok(Received::Frame(len)) => self.accept(len, now_ns),
+                    Ok(Received::Nothing) => break,
+                    Ok(Received::Closed) => {
                         closed = true;
+                        break;
+                    }
+                    Err(error) => {
+                        self.io_error("receive", &error, now_ns);
+                        io_ok = false;
                         break;
                     }
                 }
             }
-            self.run_tick(t_start, t_start.saturating_duration_since(deadline))?;
+            io_ok &= self.run_tick(t_start, t_start.saturating_duration_since(deadline));
         } else {
-            let received = self.link.recv_timeout(&mut self.rx, self.timeout)?;
+            let received = self.link.recv_timeout(&mut self.rx, self.timeout);
             t_start = Instant::now();
             match received {
-                Received::Frame(len) => self.accept(len, self.nanos(t_start)),
-                Received::Nothing => {}
-                Received::Closed => closed = true,
+                Ok(Received::Frame(len)) => self.accept(len, self.nanos(t_start)),
+                Ok(Received::Nothing) => {}
+                Ok(Received::Closed) => closed = true,
+                Err(error) => {
+                    self.io_error("receive", &error, self.nanos(t_start));
+                    io_ok = false;
+                    // Do not spin on a persistent error: wait as for a frame.
+                    std::thread::sleep(self.period);
+                }
             }
-            self.run_tick(t_start, Duration::ZERO)?;
+            io_ok &= self.run_tick(t_start, Duration::ZERO);
         }
-        Ok(if closed { Step::Closed } else { Step::Ticked })
+        if io_ok {
+            self.last_io_error = None;
+        }
+        if closed { Step::Closed } else { Step::Ticked }
+    }
+
+    fn io_error(&mut self, op: &'static str, error: &io::Error, now_ns: u64) {
+        self.stats.io_errors += 1;
+        let key = (op, error.kind());
+        if self.last_io_error != Some(key) {
+            self.sink.push(Record::IoError { time_ns: now_ns, op, kind: error.kind() });
+            self.last_io_error = Some(key);
+        }
     }
 
     fn accept(&mut self, len: usize, now_ns: u64) {
@@ -140,7 +170,8 @@ impl Ecu {
         });
     }
 
-    fn run_tick(&mut self, t_start: Instant, lateness: Duration) -> io::Result<()> {
+    /// The tick proper; false when sending the command failed.
+    fn run_tick(&mut self, t_start: Instant, lateness: Duration) -> bool {
         let now_ns = self.nanos(t_start);
         if self.overrun {
             self.engine.flag_overrun();
@@ -150,9 +181,15 @@ impl Ecu {
         let out = self.engine.tick(now_ns, &mut |event| {
             sink.push(Record::Event { time_ns: now_ns, event });
         });
+        let mut sent_ok = true;
         if let Some(bytes) = out.command.encode(&mut self.tx) {
-            if self.link.send(bytes)? {
-                self.stats.commands += 1;
+            match self.link.send(bytes) {
+                Ok(true) => self.stats.commands += 1,
+                Ok(false) => {}
+                Err(error) => {
+                    self.io_error("send", &error, now_ns);
+                    sent_ok = false;
+                }
             }
         }
         let compute = t_start.elapsed();
@@ -175,7 +212,7 @@ impl Ecu {
             timing,
         });
         self.stats.ticks += 1;
-        Ok(())
+        sent_ok
     }
 
     /// Runs until `stop` is set, `duration` has passed, or the input ends; `heartbeat` receives
@@ -185,7 +222,7 @@ impl Ecu {
         stop: &AtomicBool,
         duration: Option<Duration>,
         heartbeat: &AtomicU64,
-    ) -> io::Result<RunStats> {
+    ) -> RunStats {
         self.sink.push(Record::Lifecycle { time_ns: 0, message: "mrtrain-ecu started" });
         let end = duration.map(|d| self.start + d);
         let mut deadline = self.start + self.period;
@@ -194,7 +231,7 @@ impl Ecu {
                 break;
             }
             let step = if self.lock_step {
-                self.step(None)?
+                self.step(None)
             } else {
                 let now = Instant::now();
                 let wake = deadline.checked_sub(self.spin).unwrap_or(deadline);
@@ -204,7 +241,7 @@ impl Ecu {
                 while Instant::now() < deadline {
                     std::hint::spin_loop();
                 }
-                let step = self.step(Some(deadline))?;
+                let step = self.step(Some(deadline));
                 deadline += self.period;
                 let now = Instant::now();
                 while now > deadline + self.period {
@@ -220,7 +257,7 @@ impl Ecu {
         }
         let now_ns = self.nanos(Instant::now());
         self.sink.push(Record::Lifecycle { time_ns: now_ns, message: "mrtrain-ecu stopped" });
-        Ok(self.stats)
+        self.stats
     }
 
     /// The instant the ECU's clock started (time 0 of its log).

@@ -109,7 +109,7 @@ fn ticks_do_not_allocate() {
         std::thread::sleep(Duration::from_micros(100)); // let the datagram arrive
         deadline += Duration::from_millis(1);
         let n = allocations(|| {
-            ecu.step(Some(deadline)).unwrap();
+            ecu.step(Some(deadline));
         });
         // Every tick counts, the first included: nothing is lazily allocated either.
         total += n;
