@@ -16,6 +16,20 @@
 //! - [`log`]: the logging thread and its MCAP channels.
 //! - [`hil`]: the vehicle side of a lock-step HIL link ([`hil::HilClient::exchange`]).
 //!
+//! ## Running
+//!
+//! ```text
+//! mrtrain-ecu --config crates/ecu/ecu.example.toml            # UDP on 127.0.0.1:9000, 1 kHz
+//! mrtrain-ecu --bind 127.0.0.1:0 --lock-step --log hil.mcap   # HIL: tick per frame, any port
+//! simulator | mrtrain-ecu --stdio --lock-step > commands.bin  # frames on stdin, commands out
+//! mrtrain-ecu --print-config                                  # every field with its default
+//! ```
+//!
+//! Exit codes: 0 after SIGINT/SIGTERM, `--duration` or end of stdin (the MCAP file finished);
+//! 1 start-up I/O error (bind, log file); 2 invalid configuration or arguments, one line on
+//! stderr naming the field. Once running, the loop does not stop on bad input or I/O errors.
+//! Timing figures: `crates/ecu/TIMING.md`, reproduced by `scripts/ecu-timing.sh`.
+//!
 //! The library and binary contain no unsafe code (`unsafe_code` is `deny` here only so that the
 //! allocation-counting test may implement `GlobalAlloc`).
 

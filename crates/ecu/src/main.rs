@@ -29,7 +29,7 @@ use ecu::transport::Link;
 #[derive(Debug, Parser)]
 #[command(name = "mrtrain-ecu", version)]
 struct Cli {
-    /// TOML configuration (sections [timing], [link], [log], [controller]); defaults without.
+    /// TOML configuration (tables `timing`, `link`, `log`, `controller`); defaults without.
     #[arg(long, short)]
     config: Option<PathBuf>,
     /// UDP address to bind (overrides link.bind; port 0 = any free port, printed on stderr).
