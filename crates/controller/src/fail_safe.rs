@@ -6,7 +6,7 @@
 //! hands the damper to the model-based observer when `observer_fallback` is set
 //! ([`DamperMode::ObserverTakeover`]), else to the safe current. Faults are flags, never panics.
 //!
-//! Default limits (**[choice]**, the thesis has none): they bound physically plausible values for a
+//! Default limits (**\[choice\]**, the thesis has none): they bound physically plausible values for a
 //! CRH3 lateral secondary damper with margin, so only sensor faults trip them.
 
 use mr_model::{Real, real};

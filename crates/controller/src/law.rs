@@ -18,7 +18,7 @@
 //!
 //! Force laws return their **unclipped** desired force ([`Demand::Force`]): that is the ideal,
 //! fully active force a simulator applies for the unclipped reference cases. The MR damper realises
-//! it through the semi-active clipping and the inverse model ([`crate::track_force`]). The
+//! it through the semi-active clipping and the inverse model (`tracking::track_force`). The
 //! current laws (passive, on–off skyhook, ADD) command a current directly ([`Demand::Current`]);
 //! their "off" branch is the two-state version of the same clipping.
 
