@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use clap::Args;
 use serde::Serialize;
+use vehicle::signal::amplitude_spectrum;
 use vehicle::simulation::{
     QuarterCarSimulation, SimulationConfig, SimulationResult, Summary, Suspension, simulate,
     simulate_quarter_car, write_csv, write_mcap,
@@ -266,7 +267,7 @@ pub fn compare(args: CompareArgs) -> Result<(), CliError> {
         if args.summary_only {
             String::new()
         } else {
-            ", <suspension>.csv and <suspension>.mcap".to_string()
+            ", <suspension>.csv, <suspension>_spectrum.csv and <suspension>.mcap".to_string()
         }
     )
     .map_err(CliError::output)
@@ -450,6 +451,32 @@ fn write_summary_files(
     std::fs::write(dir.join("summary.json"), text).map_err(io)
 }
 
+/// Signals whose amplitude spectra `compare` writes (thesis Figs 5.19 and 5.23).
+const SPECTRUM_SIGNALS: [&str; 6] =
+    ["a_y_c", "a_phi_c", "a_theta_c", "a_y_t1", "a_phi_t1", "floor_leading_ay"];
+
+/// Writes the one-sided amplitude spectra of [`SPECTRUM_SIGNALS`] up to 50 Hz as CSV.
+fn write_spectra(result: &SimulationResult, path: &Path) -> std::io::Result<()> {
+    let fs = 1.0 / result.config.dt_s;
+    let spectra: Vec<(Vec<f64>, Vec<f64>)> = SPECTRUM_SIGNALS
+        .iter()
+        .map(|name| amplitude_spectrum(result.record.column(name).unwrap_or(&[]), fs))
+        .collect();
+    let mut text = String::from("frequency_hz");
+    for name in SPECTRUM_SIGNALS {
+        text.push_str(&format!(",{name}"));
+    }
+    text.push('\n');
+    for (k, f) in spectra[0].0.iter().enumerate().take_while(|(_, f)| **f <= 50.0) {
+        text.push_str(&format!("{f:.5}"));
+        for (_, amplitude) in &spectra {
+            text.push_str(&format!(",{:.6e}", amplitude[k]));
+        }
+        text.push('\n');
+    }
+    std::fs::write(path, text)
+}
+
 fn write_series(
     result: &SimulationResult,
     name: &str,
@@ -458,6 +485,9 @@ fn write_series(
 ) -> Result<(), CliError> {
     write_csv(&result.record, csv)
         .map_err(|e| CliError::run(format!("writing {}: {e}", csv.display())))?;
+    let spectrum = csv.with_file_name(format!("{name}_spectrum.csv"));
+    write_spectra(result, &spectrum)
+        .map_err(|e| CliError::run(format!("writing {}: {e}", spectrum.display())))?;
     write_mcap(&result.record, name, mcap)
         .map_err(|e| CliError::run(format!("writing {}: {e}", mcap.display())))?;
     Ok(())
@@ -514,26 +544,9 @@ pub fn simulate_command(args: SimulateArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The quarter-car law presets with the thesis's §5.2 gains.
+/// The quarter-car law presets with the thesis's §5.2 gains ([`Suspension::quarter_car_preset`]).
 fn quarter_car_suspension(name: &str) -> Result<Suspension, CliError> {
-    use controller::{LawConfig, NsfGains, NsvGains, SkyhookGains};
-    let (mr, law) = match name {
-        "clipped-nsv" | "nsv" => {
-            (true, LawConfig::Nsv(NsvGains { stiffness: -140e3, damping: 18e3 }))
-        }
-        "nsf" => (true, LawConfig::Nsf(NsfGains { stiffness: -140e3, friction: 1.8e3 })),
-        "skyhook" => (true, LawConfig::Skyhook(SkyhookGains { damping: 50e3 })),
-        "active-nsv" => (false, LawConfig::Nsv(NsvGains { stiffness: -140e3, damping: 18e3 })),
-        "active-nsv-300" => (false, LawConfig::Nsv(NsvGains { stiffness: -300e3, damping: 18e3 })),
-        "active-nsf" => (false, LawConfig::Nsf(NsfGains { stiffness: -140e3, friction: 1.8e3 })),
-        "active-skyhook" => (false, LawConfig::Skyhook(SkyhookGains { damping: 50e3 })),
-        other => return preset(other),
-    };
-    Ok(if mr {
-        Suspension::Mr { controller: controller::ControllerConfig { law, ..Default::default() } }
-    } else {
-        Suspension::Active { law }
-    })
+    Suspension::quarter_car_preset(name).map_or_else(|| preset(name), Ok)
 }
 
 pub fn quarter_car(args: QuarterCarArgs) -> Result<(), CliError> {

@@ -268,6 +268,11 @@ impl Controller {
         Ok(Self { inner })
     }
 
+    /// The controller's whole configuration (law, damper model, sensing, fail-safe, dynamics).
+    pub fn config(&self) -> ControllerConfig<f64> {
+        *self.inner.config()
+    }
+
     fn with_law(law: LawConfig<f64>, params: Option<&Bound<'_, DamperParams>>) -> PyResult<Self> {
         Self::from_config(ControllerConfig {
             damper: params_or_default(params),

@@ -149,3 +149,158 @@ pub fn require_positive(name: &str, value: f64, unit: &str) -> PyResult<()> {
         Err(PyValueError::new_err(format!("`{name}` = {value} {unit} must be finite and > 0")))
     }
 }
+
+/// Reads a configuration argument of serde type `T` (every field defaulted): `None` gives
+/// `T::default()`; a `dict` (nested dicts/lists of numbers, bools and strings; `None` values are
+/// left out, i.e. keep their defaults); a `str` holding TOML text (it contains `=` or a newline)
+/// or naming a TOML file; or an `os.PathLike` naming a TOML file. Unknown fields and wrong types
+/// raise `ValueError` quoting the offending key (the TOML parser's message); a value that is no
+/// configuration at all raises `TypeError`. `name` is the argument name used in the messages.
+pub fn config_from<T: serde::de::DeserializeOwned + Default>(
+    value: Option<&Bound<'_, PyAny>>,
+    name: &str,
+) -> PyResult<T> {
+    let Some(value) = value.filter(|v| !v.is_none()) else {
+        return Ok(T::default());
+    };
+    let text = toml_text(value, name)?;
+    toml::from_str(&text).map_err(|e| {
+        PyValueError::new_err(format!("`{name}`: {}", e.to_string().trim().replace('\n', " ")))
+    })
+}
+
+/// The TOML text of a configuration argument (see [`config_from`]).
+pub fn toml_text(value: &Bound<'_, PyAny>, name: &str) -> PyResult<String> {
+    let read = |path: std::path::PathBuf| {
+        std::fs::read_to_string(&path).map_err(|e| {
+            PyValueError::new_err(format!("`{name}`: cannot read {}: {e}", path.display()))
+        })
+    };
+    if let Ok(dict) = value.cast::<pyo3::types::PyDict>() {
+        let table = toml_table(dict, name)?;
+        return toml::to_string(&table)
+            .map_err(|e| PyValueError::new_err(format!("`{name}`: not representable: {e}")));
+    }
+    if let Ok(text) = value.extract::<String>() {
+        return if text.contains('=') || text.contains('\n') || text.trim().is_empty() {
+            Ok(text)
+        } else {
+            read(text.into())
+        };
+    }
+    if value.hasattr("__fspath__")? {
+        return read(value.extract()?);
+    }
+    Err(PyTypeError::new_err(format!(
+        "`{name}` must be a dict, TOML text or the path of a TOML file, got {}",
+        type_name(value)
+    )))
+}
+
+/// The Python type name of `value`, for messages.
+pub fn type_name(value: &Bound<'_, PyAny>) -> String {
+    value.get_type().name().map_or_else(|_| "?".into(), |n| n.to_string())
+}
+
+/// A Python `dict` as a TOML table; `path` names it in messages (`config.track`).
+fn toml_table(dict: &Bound<'_, pyo3::types::PyDict>, path: &str) -> PyResult<toml::Table> {
+    let mut table = toml::Table::new();
+    for (key, value) in dict.iter() {
+        let key: String = key.extract().map_err(|_| {
+            PyTypeError::new_err(format!("`{path}` keys must be str, got {}", type_name(&key)))
+        })?;
+        if value.is_none() {
+            continue;
+        }
+        let inner = format!("{path}.{key}");
+        table.insert(key, toml_value(&value, &inner)?);
+    }
+    Ok(table)
+}
+
+/// A Python value (number, bool, str, dict, list/tuple, NumPy scalar or array) as a TOML value.
+fn toml_value(value: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
+    use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+    if let Ok(dict) = value.cast::<PyDict>() {
+        return Ok(toml::Value::Table(toml_table(dict, path)?));
+    }
+    if value.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(value.extract()?));
+    }
+    if value.is_instance_of::<PyInt>() {
+        let integer: i64 = value.extract().map_err(|_| {
+            PyValueError::new_err(format!("`{path}` = {value} does not fit a 64-bit integer"))
+        })?;
+        return Ok(toml::Value::Integer(integer));
+    }
+    if value.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(value.extract()?));
+    }
+    if value.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(value.extract()?));
+    }
+    if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+        let items = value
+            .try_iter()?
+            .enumerate()
+            .map(|(i, item)| toml_value(&item?, &format!("{path}[{i}]")))
+            .collect::<PyResult<Vec<_>>>()?;
+        return Ok(toml::Value::Array(items));
+    }
+    // NumPy scalars and arrays: their Python equivalents.
+    if value.cast::<PyUntypedArray>().is_ok() || value.hasattr("item")? {
+        if let Ok(plain) = value.call_method0("tolist") {
+            if !plain.is(value) {
+                return toml_value(&plain, path);
+            }
+        }
+    }
+    Err(PyTypeError::new_err(format!(
+        "`{path}` must be a number, bool, str, dict or list, got {}",
+        type_name(value)
+    )))
+}
+
+/// A JSON value (e.g. a serialised Rust summary) as Python objects: objects → `dict`, arrays →
+/// `list`, numbers → `int`/`float`, `null` → `None`.
+pub fn json_to_python<'py>(
+    py: Python<'py>,
+    value: &serde_json::Value,
+) -> PyResult<Bound<'py, PyAny>> {
+    use pyo3::IntoPyObjectExt;
+    use serde_json::Value;
+    Ok(match value {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => b.into_bound_py_any(py)?,
+        Value::Number(n) => match (n.as_u64(), n.as_i64()) {
+            (Some(u), _) => u.into_bound_py_any(py)?,
+            (None, Some(i)) => i.into_bound_py_any(py)?,
+            _ => n.as_f64().unwrap_or(f64::NAN).into_bound_py_any(py)?,
+        },
+        Value::String(s) => s.into_bound_py_any(py)?,
+        Value::Array(items) => {
+            let list = pyo3::types::PyList::empty(py);
+            for item in items {
+                list.append(json_to_python(py, item)?)?;
+            }
+            list.into_any()
+        }
+        Value::Object(map) => {
+            let dict = pyo3::types::PyDict::new(py);
+            for (key, item) in map {
+                dict.set_item(key, json_to_python(py, item)?)?;
+            }
+            dict.into_any()
+        }
+    })
+}
+
+/// A serialisable Rust value as Python objects (via its JSON form; non-finite floats → `None`).
+pub fn to_python<'py, T: serde::Serialize>(
+    py: Python<'py>,
+    value: &T,
+) -> PyResult<Bound<'py, PyAny>> {
+    let json = serde_json::to_value(value)
+        .map_err(|e| PyValueError::new_err(format!("cannot convert to Python: {e}")))?;
+    json_to_python(py, &json)
+}

@@ -6,7 +6,7 @@
 //! `ValueError`/`TypeError` naming the argument (never a Rust panic).
 //!
 //! One module per bound crate: [`damper`] (mr-model), [`comfort`] (ride-comfort),
-//! [`control`] (controller). The conversions shared by all of them live
+//! [`control`] (controller), [`vehicle`] (vehicle: quarter car and 15-DOF). The conversions shared by all of them live
 //! in [`convert`].
 
 pub mod comfort;
@@ -14,6 +14,7 @@ pub mod control;
 pub mod convert;
 pub mod damper;
 pub mod signals;
+pub mod vehicle;
 
 use pyo3::prelude::*;
 
@@ -52,6 +53,13 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MODE_OBSERVER", control::MODE_OBSERVER)?;
     m.add("MODE_OBSERVER_TAKEOVER", control::MODE_OBSERVER_TAKEOVER)?;
     m.add("MODE_SAFE_CURRENT", control::MODE_SAFE_CURRENT)?;
+    m.add_class::<vehicle::VehicleResult>()?;
+    m.add_class::<vehicle::FloorComfort>()?;
+    m.add_class::<vehicle::QuarterCarResult>()?;
+    m.add_function(wrap_pyfunction!(vehicle::simulate_vehicle, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicle::compare, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicle::simulate_quarter_car, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicle::suspension_presets, m)?)?;
     m.add("SATURATION_NONE", damper::SATURATION_NONE)?;
     m.add("SATURATION_AT_ZERO_CURRENT", damper::SATURATION_AT_ZERO_CURRENT)?;
     m.add("SATURATION_AT_MAX_CURRENT", damper::SATURATION_AT_MAX_CURRENT)?;

@@ -1,6 +1,8 @@
 //! Configuration of a 15-DOF closed-loop run, validated with errors naming the field.
 
-use controller::{ConfigError, ControllerConfig, LawConfig, NsfGains, NsvGains, PassiveOnGains};
+use controller::{
+    ConfigError, ControllerConfig, LawConfig, NsfGains, NsvGains, PassiveOnGains, SkyhookGains,
+};
 use mr_model::{ParamError as DamperParamError, VepParams};
 use serde::{Deserialize, Serialize};
 
@@ -79,6 +81,43 @@ impl Suspension {
         "add",
         "viscous",
         "active-nsv",
+        "active-nsf",
+        "active-skyhook",
+    ];
+
+    /// The quarter-car presets of thesis §5.2 (SPEC §4): the laws with the quarter car's gains —
+    /// `clipped-nsv`/`nsv` (MR, NSV −140 kN/m & 18 kN·s/m), `nsf` (MR, NSF −140 kN/m & 1.8 kN),
+    /// `skyhook` (MR, 50 kN·s/m) and the ideal (unclipped) actuators `active-nsv`,
+    /// `active-nsv-300` (NSV −300 kN/m & 18 kN·s/m), `active-nsf`, `active-skyhook`. Any other
+    /// name falls back to [`Suspension::preset`] (the vehicle gains, e.g. `passive`,
+    /// `passive-off`).
+    pub fn quarter_car_preset(name: &str) -> Option<Suspension> {
+        let nsv = |stiffness| LawConfig::Nsv(NsvGains { stiffness, damping: 18e3 });
+        let nsf = LawConfig::Nsf(NsfGains { stiffness: -140e3, friction: 1.8e3 });
+        let skyhook = LawConfig::Skyhook(SkyhookGains { damping: 50e3 });
+        let mr =
+            |law| Suspension::Mr { controller: ControllerConfig { law, ..Default::default() } };
+        Some(match name {
+            "clipped-nsv" | "nsv" => mr(nsv(-140e3)),
+            "nsf" => mr(nsf),
+            "skyhook" => mr(skyhook),
+            "active-nsv" => Suspension::Active { law: nsv(-140e3) },
+            "active-nsv-300" => Suspension::Active { law: nsv(-300e3) },
+            "active-nsf" => Suspension::Active { law: nsf },
+            "active-skyhook" => Suspension::Active { law: skyhook },
+            other => return Suspension::preset(other),
+        })
+    }
+
+    /// The names [`Suspension::quarter_car_preset`] gives the quarter-car gains (every name of
+    /// [`Suspension::PRESETS`] is accepted too).
+    pub const QUARTER_CAR_PRESETS: [&'static str; 8] = [
+        "clipped-nsv",
+        "nsv",
+        "nsf",
+        "skyhook",
+        "active-nsv",
+        "active-nsv-300",
         "active-nsf",
         "active-skyhook",
     ];
