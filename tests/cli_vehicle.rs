@@ -38,7 +38,14 @@ fn compare_writes_the_table_and_every_file() {
         assert!(table.contains(row), "{table}");
     }
     assert!(table.contains("Table 5.5") && table.contains("Table 5.6"));
-    for file in ["summary.csv", "summary.json", "passive.csv", "nsf.mcap", "clipped-nsv.mcap"] {
+    for file in [
+        "summary.csv",
+        "summary.json",
+        "passive.csv",
+        "nsf.mcap",
+        "clipped-nsv.mcap",
+        "nsf_spectrum.csv",
+    ] {
         assert!(out.join(file).is_file(), "{file} missing");
     }
     let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();

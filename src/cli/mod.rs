@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 mod comfort;
 mod damper;
+mod hil;
 mod vehicle_runs;
 
 /// Semi-active MR-damper suspensions for high-speed trains (after the CRH3 thesis).

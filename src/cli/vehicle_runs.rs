@@ -9,7 +9,7 @@ use serde::Serialize;
 use vehicle::signal::amplitude_spectrum;
 use vehicle::simulation::{
     QuarterCarSimulation, SimulationConfig, SimulationResult, Summary, Suspension, simulate,
-    simulate_quarter_car, write_csv, write_mcap,
+    simulate_quarter_car, simulate_with_controller, track_for, write_csv, write_mcap,
 };
 use vehicle::track::{TrackConfig, TrackSpectrum};
 
@@ -77,6 +77,10 @@ pub struct SimulateArgs {
     /// Write the time series as MCAP to this file.
     #[arg(long)]
     mcap: Option<PathBuf>,
+    /// Hardware in the loop: take the MR dampers' currents from a running
+    /// `mrtrain-ecu --lock-step` at udp://HOST:PORT (one exchange per control tick).
+    #[arg(long)]
+    hil: Option<String>,
 }
 
 /// `mrtrain quarter-car`.
@@ -506,7 +510,20 @@ pub fn simulate_command(args: SimulateArgs) -> Result<(), CliError> {
         describe_track(&config)
     );
     let started = Instant::now();
-    let result = simulate(&config).map_err(|e| CliError::input(e.to_string()))?;
+    let result = match &args.hil {
+        None => simulate(&config).map_err(|e| CliError::input(e.to_string()))?,
+        Some(url) => {
+            if !matches!(config.suspension, Suspension::Mr { .. }) {
+                return Err(CliError::input(
+                    "--hil needs an MR suspension (the ECU commands MR dampers)",
+                ));
+            }
+            let track = track_for(&config).map_err(|e| CliError::input(e.to_string()))?;
+            let mut ecu = super::hil::HilController::connect(url, config.control_period_s)?;
+            simulate_with_controller(&config, &track, &mut ecu)
+                .map_err(|e| CliError::run(e.to_string()))?
+        }
+    };
     eprintln!("done in {:.3} s", started.elapsed().as_secs_f64());
     if let Some(path) = &args.csv {
         write_csv(&result.record, path)
@@ -609,7 +626,7 @@ fn compare_seeds(args: &CompareArgs, base: &SimulationConfig) -> Result<(), CliE
     let mut configs = Vec::new();
     for &seed in &args.seeds {
         for name in &args.suspensions {
-            let track = TrackConfig::Random(vehicle::track::RandomTrack { seed, ..random.clone() });
+            let track = TrackConfig::Random(vehicle::track::RandomTrack { seed, ..*random });
             configs.push((
                 format!("{name}@{seed}"),
                 SimulationConfig { suspension: preset(name)?, track, ..base.clone() },

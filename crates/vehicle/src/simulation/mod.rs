@@ -17,9 +17,9 @@ mod run;
 mod summary;
 
 pub use config::{SensorNoise, SimulationConfig, SimulationError, Suspension};
-pub use controller_port::DamperController;
+pub use controller_port::{DamperController, DamperCurrent};
 pub use output::{write_csv, write_mcap};
 pub use quarter_car::{QuarterCarResult, QuarterCarSimulation, simulate_quarter_car};
 pub use record::{Column, Record};
-pub use run::{SimulationResult, simulate, simulate_on_track, simulate_with_controller};
+pub use run::{SimulationResult, simulate, simulate_on_track, simulate_with_controller, track_for};
 pub use summary::{FloorComfort, Summary};

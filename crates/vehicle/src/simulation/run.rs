@@ -28,13 +28,16 @@ pub struct SimulationResult {
 /// Runs `config`: builds the track it names (random tracks are generated from the seed) and
 /// simulates.
 pub fn simulate(config: &SimulationConfig) -> Result<SimulationResult, SimulationError> {
+    simulate_on_track(config, &track_for(config)?)
+}
+
+/// The track `config.track` names, over the length the run needs (`V·T` plus the vehicle).
+pub fn track_for(config: &SimulationConfig) -> Result<Track, SimulationError> {
     config.validate()?;
-    let spacing = wheelset_spacing(config);
-    let length = spacing
+    let length = wheelset_spacing(config)
         .track_length_m(config.speed_m_s, config.duration_s)
         .map_err(SimulationError::Track)?;
-    let track = config.track.build(length).map_err(SimulationError::Track)?;
-    simulate_on_track(config, &track)
+    config.track.build(length).map_err(SimulationError::Track)
 }
 
 /// Runs `config` on a given track (e.g. measured irregularities); `config.track` is ignored.

@@ -1,0 +1,102 @@
+//! Hardware in the loop: `mrtrain simulate --hil` against a real `mrtrain-ecu --lock-step`
+//! process gives the same currents — the same run, bit for bit — as the in-process closed loop.
+
+use std::io::{BufRead, BufReader};
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// `mrtrain-ecu` lives beside `mrtrain` in the target directory (`cargo test --workspace` builds
+/// every binary of the workspace).
+fn ecu_binary() -> PathBuf {
+    let mrtrain = PathBuf::from(env!("CARGO_BIN_EXE_mrtrain"));
+    let ecu = mrtrain.with_file_name(format!("mrtrain-ecu{}", std::env::consts::EXE_SUFFIX));
+    assert!(ecu.is_file(), "{} missing: build it with `cargo build -p ecu`", ecu.display());
+    ecu
+}
+
+struct Ecu {
+    child: Child,
+    url: String,
+}
+
+impl Drop for Ecu {
+    fn drop(&mut self) {
+        self.child.kill().ok();
+        self.child.wait().ok();
+    }
+}
+
+fn start_ecu(config: &PathBuf) -> Ecu {
+    let mut child = Command::new(ecu_binary())
+        .args(["--config", config.to_str().unwrap()])
+        .stderr(Stdio::piped())
+        .stdout(Stdio::null())
+        .spawn()
+        .expect("start mrtrain-ecu");
+    let stderr = child.stderr.take().unwrap();
+    let (sender, receiver) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+            if let Some(at) = line.find("udp://") {
+                sender.send(line[at..].trim().to_string()).ok();
+            }
+        }
+    });
+    let url = receiver.recv_timeout(Duration::from_secs(10)).expect("ECU announces its port");
+    Ecu { child, url }
+}
+
+#[test]
+fn hil_run_is_bit_identical_to_the_in_process_closed_loop() {
+    let dir = std::env::temp_dir().join(format!("mrtrain-hil-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("ecu.toml");
+    // Lock-step, port chosen by the OS, a link timeout longer than any simulator step; the
+    // controller section is the default, the same clipped NSV as the simulator's preset.
+    std::fs::write(
+        &config,
+        "[timing]\nlock_step = true\nwatchdog = 20.0\n[link]\nbind = \"127.0.0.1:0\"\ntimeout = 10.0\n",
+    )
+    .unwrap();
+    let ecu = start_ecu(&config);
+    let (hil_csv, local_csv) = (dir.join("hil.csv"), dir.join("local.csv"));
+    let run = |extra: &[&str], csv: &PathBuf| {
+        let started = Instant::now();
+        let mut args = vec!["simulate", "--suspension", "clipped-nsv", "--duration", "5"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--csv", csv.to_str().unwrap()]);
+        let output = Command::new(env!("CARGO_BIN_EXE_mrtrain")).args(&args).output().unwrap();
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        started.elapsed()
+    };
+    let hil_time = run(&["--hil", &ecu.url], &hil_csv);
+    run(&[], &local_csv);
+    let (hil, local) =
+        (std::fs::read_to_string(&hil_csv).unwrap(), std::fs::read_to_string(&local_csv).unwrap());
+    assert_eq!(hil.lines().count(), 5001, "header + 5000 samples");
+    let header: Vec<&str> = hil.lines().next().unwrap().split(',').collect();
+    let current = header.iter().position(|c| c.starts_with("ll_current")).unwrap();
+    let varied = hil
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(current).unwrap().to_string())
+        .collect::<std::collections::BTreeSet<_>>();
+    assert!(varied.len() > 100, "the controller did command varying currents");
+    assert!(hil == local, "HIL and in-process runs differ");
+    eprintln!("5 s HIL run (5000 lock-step exchanges) in {hil_time:?}");
+    drop(ecu);
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn hil_refuses_a_bad_address_and_a_passive_suspension() {
+    let mrtrain =
+        |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_mrtrain")).args(args).output().unwrap();
+    let out = mrtrain(&["simulate", "--suspension", "nsf", "--hil", "tcp://1.2.3.4:5"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("udp://HOST:PORT"));
+    let out = mrtrain(&["simulate", "--suspension", "passive", "--hil", "udp://127.0.0.1:9"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("MR suspension"));
+}
