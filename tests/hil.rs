@@ -2,7 +2,7 @@
 //! process gives the same currents — the same run, bit for bit — as the in-process closed loop.
 
 use std::io::{BufRead, BufReader};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -27,7 +27,7 @@ impl Drop for Ecu {
     }
 }
 
-fn start_ecu(config: &PathBuf) -> Ecu {
+fn start_ecu(config: &Path) -> Ecu {
     let mut child = Command::new(ecu_binary())
         .args(["--config", config.to_str().unwrap()])
         .stderr(Stdio::piped())
