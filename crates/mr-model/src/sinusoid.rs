@@ -65,27 +65,6 @@ impl core::fmt::Display for SinusoidTestError {
 #[cfg(feature = "std")]
 impl std::error::Error for SinusoidTestError {}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn refuses_tests_that_do_not_fit_the_sample_counter() {
-        let test = SinusoidTest {
-            frequency: 1.0,
-            amplitude: 1e-3,
-            current: 0.0,
-            cycles: u32::MAX,
-            dt: 1e-6,
-        };
-        assert_eq!(test.validate(), Err(SinusoidTestError::Invalid("cycles")));
-        let test = SinusoidTest { cycles: 0, ..test };
-        assert_eq!(test.validate(), Err(SinusoidTestError::Invalid("cycles")));
-        let test = SinusoidTest { frequency: 3.0, cycles: 2, dt: 1e-3, ..test };
-        assert_eq!(test.validate(), Ok(()));
-    }
-}
-
 impl<T: Real> SinusoidTest<T> {
     /// Samples per cycle, `round(1 / (f dt))`; the step is used as given.
     pub fn samples_per_cycle(&self) -> u32 {
@@ -164,5 +143,26 @@ impl<T: Real> SinusoidTest<T> {
             }
         }
         Ok(summary)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refuses_tests_that_do_not_fit_the_sample_counter() {
+        let test = SinusoidTest {
+            frequency: 1.0,
+            amplitude: 1e-3,
+            current: 0.0,
+            cycles: u32::MAX,
+            dt: 1e-6,
+        };
+        assert_eq!(test.validate(), Err(SinusoidTestError::Invalid("cycles")));
+        let test = SinusoidTest { cycles: 0, ..test };
+        assert_eq!(test.validate(), Err(SinusoidTestError::Invalid("cycles")));
+        let test = SinusoidTest { frequency: 3.0, cycles: 2, dt: 1e-3, ..test };
+        assert_eq!(test.validate(), Ok(()));
     }
 }
