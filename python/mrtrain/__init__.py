@@ -3,29 +3,35 @@
 The damper model of the thesis (current-frequency-amplitude dependent viscoelastic-plastic
 model, Table 4.2 parameters for the CRH3 type-C damper), its inverse and the semi-active
 helpers; the semi-active controller with every control law (``Controller``); ride comfort
-(ISO 2631-1 / EN 12299 Wd and Wb weightings, UIC 513 N_MV, continuous comfort, Sperling Wz).
+(ISO 2631-1 / EN 12299 Wd and Wb weightings, UIC 513 N_MV, continuous comfort, Sperling Wz);
+the vehicle simulators in closed loop: the quarter car of thesis §5.2 (``simulate_quarter_car``)
+and the CRH3 15-DOF lateral vehicle (``simulate_vehicle``, batches with ``compare``).
 Every quantity is in SI units (m, m/s, m/s², N, A, s, Hz, J). Array functions take
 NumPy arrays or sequences of real numbers, return float64 arrays, release the GIL while they
 run and raise ``ValueError``/``TypeError`` naming the offending argument.
 
-Still to come, beside this module: the vehicle simulators (quarter car, 15-DOF) in
-``_native`` and ``mrtrain.validate`` (``python -m mrtrain.validate``, the thesis figures).
+``python -m mrtrain.validate [--out DIR] [--quick]`` regenerates the thesis comparisons
+(figures and a Markdown report; needs matplotlib, the ``validate`` extra).
 """
 
 from enum import IntEnum
 
 from . import _native
 from ._native import (
-    Command,
     ComfortIndex,
+    Command,
     ContinuousComfort,
     Controller,
     ControllerRun,
     Damper,
     DamperParams,
+    FloorComfort,
     HysteresisLoop,
     LateralComfort,
+    QuarterCarResult,
     SperlingIndex,
+    VehicleResult,
+    compare,
     continuous_comfort,
     estimate_velocity_amplitude,
     hysteresis_loop,
@@ -37,7 +43,10 @@ from ._native import (
     passive_off_force,
     sample_rate_from_time,
     simulate_damper,
+    simulate_quarter_car,
+    simulate_vehicle,
     sperling,
+    suspension_presets,
     velocity_amplitude,
     weight,
     weighting_magnitude,
@@ -75,18 +84,22 @@ class DamperMode(IntEnum):
 
 
 __all__ = [
-    "Command",
     "ComfortIndex",
+    "Command",
     "ContinuousComfort",
     "Controller",
     "ControllerRun",
     "Damper",
     "DamperMode",
     "DamperParams",
+    "FloorComfort",
     "HysteresisLoop",
     "LateralComfort",
+    "QuarterCarResult",
     "Saturation",
     "SperlingIndex",
+    "VehicleResult",
+    "compare",
     "continuous_comfort",
     "estimate_velocity_amplitude",
     "hysteresis_loop",
@@ -98,7 +111,10 @@ __all__ = [
     "passive_off_force",
     "sample_rate_from_time",
     "simulate_damper",
+    "simulate_quarter_car",
+    "simulate_vehicle",
     "sperling",
+    "suspension_presets",
     "velocity_amplitude",
     "weight",
     "weighting_magnitude",

@@ -1,6 +1,7 @@
 # Type stubs of the Rust extension `mrtrain._native` (crates/pybind), written by hand and
 # checked against the runtime signatures by python/tests/test_stubs.py. SI units throughout.
-from typing import Final, Mapping, Optional, SupportsFloat, Tuple, Union, final
+import os
+from typing import Any, Final, Iterable, List, Mapping, Optional, SupportsFloat, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -8,6 +9,8 @@ import numpy.typing as npt
 # A real-valued argument: a number, or a 1-d array/sequence of numbers (float, int or bool).
 _Real = Union[SupportsFloat, npt.ArrayLike]
 _Float1d = npt.NDArray[np.float64]
+# A configuration: a dict of the serde schema, TOML text, or the path of a TOML file.
+_Config = Union[Mapping[str, Any], str, os.PathLike[str]]
 
 __all__ = [
     "__version__",
@@ -46,6 +49,13 @@ __all__ = [
     "SATURATION_AT_ZERO_CURRENT",
     "SATURATION_AT_MAX_CURRENT",
     "SATURATION_NO_AUTHORITY",
+    "VehicleResult",
+    "FloorComfort",
+    "QuarterCarResult",
+    "simulate_vehicle",
+    "compare",
+    "simulate_quarter_car",
+    "suspension_presets",
 ]
 
 __version__: Final[str]
@@ -418,3 +428,119 @@ class Controller:
         velocity_amplitude: Optional[_Real] = None,
         params: Optional[DamperParams] = None,
     ) -> ControllerRun: ...
+
+# --- vehicle simulators (crates/vehicle) ---------------------------------------------------------
+
+# A suspension: a preset name, a dict/TOML of the `Suspension` schema, or a Controller.
+_Suspension = Union[str, Mapping[str, Any], Controller]
+# A track: a dict of the `TrackConfig` schema, or (distance, left, right) arrays in m.
+_Track = Union[Mapping[str, Any], Tuple[npt.ArrayLike, npt.ArrayLike, npt.ArrayLike]]
+
+@final
+class FloorComfort:
+    """Ride comfort at a floor point: N_y = 6 a_YP95 (a_YP95 in m/s²), UIC rating, Sperling Wz."""
+
+    @property
+    def point(self) -> str: ...
+    @property
+    def n_y(self) -> float: ...
+    @property
+    def a_yp95(self) -> float: ...
+    @property
+    def windows(self) -> int: ...
+    @property
+    def rating(self) -> str: ...
+    @property
+    def sperling_wz(self) -> float: ...
+
+@final
+class VehicleResult:
+    """A 15-DOF run: columns as float64 arrays (SI units in `columns`), summary, configuration."""
+
+    def __getitem__(self, name: str, /) -> _Float1d: ...
+    def __contains__(self, name: str, /) -> bool: ...
+    @property
+    def columns(self) -> dict[str, str]: ...
+    def keys(self) -> List[str]: ...
+    @property
+    def time(self) -> _Float1d: ...
+    @property
+    def dt_s(self) -> float: ...
+    @property
+    def fs(self) -> float: ...
+    @property
+    def samples(self) -> int: ...
+    @property
+    def suspension(self) -> str: ...
+    @property
+    def summary(self) -> dict[str, Any]: ...
+    @property
+    def config(self) -> dict[str, Any]: ...
+    def rms(self, name: str) -> float: ...
+    def amplitude_spectrum(self, name: str) -> Tuple[_Float1d, _Float1d]: ...
+    def comfort(self) -> Tuple[FloorComfort, FloorComfort]: ...
+    def to_dict(self) -> dict[str, _Float1d]: ...
+    def write_csv(self, path: Union[str, os.PathLike[str]]) -> None: ...
+    def write_mcap(
+        self, path: Union[str, os.PathLike[str]], prefix: Optional[str] = None
+    ) -> int: ...
+
+@final
+class QuarterCarResult:
+    """A quarter-car run: arrays (s, m, m/s, m/s², N, A) and steady-state maxima."""
+
+    @property
+    def time(self) -> _Float1d: ...
+    @property
+    def sprung_displacement(self) -> _Float1d: ...
+    @property
+    def sprung_acceleration(self) -> _Float1d: ...
+    @property
+    def relative_displacement(self) -> _Float1d: ...
+    @property
+    def relative_velocity(self) -> _Float1d: ...
+    @property
+    def force(self) -> _Float1d: ...
+    @property
+    def desired_force(self) -> _Float1d: ...
+    @property
+    def current(self) -> _Float1d: ...
+    @property
+    def max_displacement(self) -> float: ...
+    @property
+    def max_acceleration(self) -> float: ...
+    @property
+    def law(self) -> str: ...
+    @property
+    def config(self) -> dict[str, Any]: ...
+    def to_dict(self) -> dict[str, _Float1d]: ...
+
+def simulate_vehicle(
+    suspension: Optional[_Suspension] = None,
+    *,
+    speed_kmh: Optional[float] = None,
+    speed_m_s: Optional[float] = None,
+    duration_s: Optional[float] = None,
+    dt_s: Optional[float] = None,
+    seed: Optional[int] = None,
+    spectrum: Optional[str] = None,
+    track: Optional[_Track] = None,
+    config: Optional[_Config] = None,
+) -> VehicleResult: ...
+def compare(
+    suspensions: Optional[Iterable[_Suspension]] = None,
+    seeds: Optional[Iterable[int]] = None,
+    *,
+    speed_kmh: Optional[float] = None,
+    speed_m_s: Optional[float] = None,
+    duration_s: Optional[float] = None,
+    dt_s: Optional[float] = None,
+    spectrum: Optional[str] = None,
+    track: Optional[_Track] = None,
+    config: Optional[_Config] = None,
+    threads: Optional[int] = None,
+) -> List[dict[str, Any]]: ...
+def simulate_quarter_car(
+    law: Optional[_Suspension] = None, config: Optional[_Config] = None, **overrides: Any
+) -> QuarterCarResult: ...
+def suspension_presets() -> List[str]: ...

@@ -164,8 +164,22 @@ pub fn config_from<T: serde::de::DeserializeOwned + Default>(
         return Ok(T::default());
     };
     let text = toml_text(value, name)?;
-    toml::from_str(&text).map_err(|e| {
-        PyValueError::new_err(format!("`{name}`: {}", e.to_string().trim().replace('\n', " ")))
+    parse_toml(&text, name)
+}
+
+/// Parses TOML `text` as `T`; a failure becomes a `ValueError` "`name`: <problem> (at `<the
+/// TOML line it concerns>`)".
+pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, name: &str) -> PyResult<T> {
+    toml::from_str(text).map_err(|e| {
+        let line = e.span().and_then(|span| {
+            let start = text[..span.start.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
+            text[start..].lines().next().map(str::trim)
+        });
+        let problem = e.message().trim().replace('\n', " ");
+        PyValueError::new_err(match line {
+            Some(line) if !line.is_empty() => format!("`{name}`: {problem} (at `{line}`)"),
+            _ => format!("`{name}`: {problem}"),
+        })
     })
 }
 

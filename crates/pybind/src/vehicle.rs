@@ -22,7 +22,7 @@ use vehicle::simulation::{
 };
 use vehicle::track::{SampledRails, Track, TrackConfig, TrackSpectrum};
 
-/// Most samples one run may record (a 15-DOF sample holds 83 columns, 664 bytes).
+/// Most samples one run may record (a 15-DOF sample holds 53 columns, 424 bytes).
 const MAX_SAMPLES: f64 = 1.0e7;
 
 fn simulation_error(error: SimulationError) -> PyErr {
@@ -74,12 +74,8 @@ fn suspension_from(
             });
         }
     }
-    let suspension: Suspension = {
-        let text = crate::convert::toml_text(value, name)?;
-        toml::from_str(&text).map_err(|e| {
-            PyValueError::new_err(format!("`{name}`: {}", e.to_string().trim().replace('\n', " ")))
-        })?
-    };
+    let suspension: Suspension =
+        crate::convert::parse_toml(&crate::convert::toml_text(value, name)?, name)?;
     Ok((suspension, "configured".into()))
 }
 
@@ -222,7 +218,7 @@ impl Run {
             return Err(PyValueError::new_err(format!(
                 "`duration_s`/`dt_s` = {steps} samples exceeds {MAX_SAMPLES:.0e} (the record \
                  would need {:.1} GB)",
-                steps as f64 * 664e-9
+                steps as f64 * 424e-9
             )));
         }
         Ok(())
@@ -786,12 +782,7 @@ pub fn simulate_quarter_car(
         }
         let text = toml::to_string(&table)
             .map_err(|e| PyValueError::new_err(format!("overrides: {e}")))?;
-        config = toml::from_str(&text).map_err(|e| {
-            PyValueError::new_err(format!(
-                "quarter-car overrides: {}",
-                e.to_string().trim().replace('\n', " ")
-            ))
-        })?;
+        config = crate::convert::parse_toml(&text, "overrides")?;
     }
     let mut label = match config.suspension {
         Suspension::Hydraulic {} => "passive".to_string(),
