@@ -291,27 +291,21 @@ impl<T: Real> TickContext<'_, T> {
         let state =
             TrackingState { relative_velocity: d.rate, internal_velocity, velocity_amplitude: vm };
 
-        // The law's own signals.
-        let law_signal = |validated: &Validated<T>, needed: bool| {
-            if needed { validated.control_value() } else { Some(T::zero()) }
-        };
-        let (Some(body_velocity), Some(body_acceleration), Some(bogie_velocity)) = (
-            law_signal(&body_velocity, self.required.body_velocity),
-            law_signal(&body_acceleration, self.required.body_acceleration),
-            law_signal(&bogie_velocity, self.required.bogie_velocity),
-        ) else {
-            return self.safe(memory, faults, Some(state));
-        };
-        if !x.usable {
+        // The law's own signals (usable implies a value; unneeded ones are unchecked and read 0).
+        let required = self.required;
+        let law_signals_usable = (!required.body_velocity || body_velocity.usable)
+            && (!required.body_acceleration || body_acceleration.usable)
+            && (!required.bogie_velocity || bogie_velocity.usable);
+        if !(x.usable && law_signals_usable) {
             return self.safe(memory, faults, Some(state));
         }
 
         let inputs = LawInputs {
             relative_displacement: displacement,
             relative_velocity: d.rate,
-            body_velocity,
-            body_acceleration,
-            bogie_velocity,
+            body_velocity: body_velocity.value.unwrap_or(T::zero()),
+            body_acceleration: body_acceleration.value.unwrap_or(T::zero()),
+            bogie_velocity: bogie_velocity.value.unwrap_or(T::zero()),
         };
         let tracked = track_force(params, config.law.demand(&inputs), &state);
         let current = memory.dynamics.apply(&config.current_dynamics, tracked.current, dt);

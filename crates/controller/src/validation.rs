@@ -116,14 +116,6 @@ impl<T> Validated<T> {
     pub const fn unchecked() -> Self {
         Self { value: None, usable: false, flags: FaultFlags::empty() }
     }
-
-    /// The value when the signal is usable for control.
-    pub fn control_value(&self) -> Option<T>
-    where
-        T: Copy,
-    {
-        if self.usable { self.value } else { None }
-    }
 }
 
 /// Per-signal validator state (`Copy`).
@@ -243,6 +235,17 @@ impl<T: Real> SignalValidator<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The value when the signal is usable for control.
+    trait ControlValue {
+        fn control_value(&self) -> Option<f64>;
+    }
+
+    impl ControlValue for Validated<f64> {
+        fn control_value(&self) -> Option<f64> {
+            if self.usable { self.value } else { None }
+        }
+    }
 
     const DEBOUNCE: Debounce = Debounce { fault_ticks: 1, recovery_ticks: 3 };
 
