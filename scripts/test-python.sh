@@ -24,8 +24,8 @@ python3 -m venv "$venv"
 py="$venv/bin/python"
 "$py" -m pip install --quiet --disable-pip-version-check --upgrade pip
 
-echo "--> pip install \".[test]\" (maturin builds the abi3 wheel, release)"
-"$py" -m pip install --disable-pip-version-check --progress-bar off ".[test]"
+echo "--> pip install \".[test,validate]\" (maturin builds the abi3 wheel, release; matplotlib for mrtrain.validate)"
+"$py" -m pip install --disable-pip-version-check --progress-bar off ".[test,validate]"
 
 echo "--> pytest"
 # Run from outside the source tree so `import mrtrain` is the installed wheel, not python/.

@@ -1,0 +1,459 @@
+"""Regenerate the thesis comparisons: ``python -m mrtrain.validate [--out DIR] [--quick]``.
+
+Writes PNG figures and a Markdown report ``report.md`` into DIR (default ``mrtrain-validate``):
+
+* damper hysteresis loops of the VEP model (force–displacement and force–velocity): current
+  dependence at 3 Hz / 4 mm (thesis Figs 4.6, 4.7), amplitude dependence at 3 Hz / 0.8 A
+  (Figs 4.8, 4.9), frequency dependence at 4 mm / 0.8 A (Figs 4.10, 4.11) and the equal
+  velocity-amplitude pairs (Figs 4.12, 4.13);
+* the quarter car (SPEC §4, thesis §5.2, Figs 5.3–5.13): sprung-mass responses and damper loops
+  per law, and the table of steady-state reductions against the passive damper beside the
+  thesis's numbers;
+* the CRH3 15-DOF vehicle (thesis §5.3): Table 5.5 / 5.6 layout over several track seeds with
+  ratios to passive beside the thesis's ratios, and car-body acceleration amplitude spectra
+  (Fig 5.19);
+* ride comfort ``N_y = 6·a_YP95`` at the floor points against running speed for passive,
+  clipped NSV and NSF.
+
+``--quick`` runs short simulations (6 s, 2 seeds, 3 speeds) so that CI finishes in well under a
+minute; the default settings use the thesis's 30 s runs. Needs matplotlib (the ``validate``
+extra: ``pip install 'mrtrain[validate]'``); figures are drawn with the Agg backend.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import pathlib
+import statistics
+import sys
+import time
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import _native as native
+
+# Thesis Table 5.5 (car body RMS) and Table 5.6 (leading truck RMS): System A passive,
+# B clipped NSV, C NSF. Lateral m/s², yaw rad/s², roll rad/s².
+THESIS_BODY = {
+    "passive": {"lateral": 0.1450, "yaw": 0.0344, "roll": 7.4148e-5},
+    "clipped-nsv": {"lateral": 0.0740, "yaw": 0.0177, "roll": 1.1060e-4},
+    "nsf": {"lateral": 0.0751, "yaw": 0.0180, "roll": 1.2597e-4},
+}
+THESIS_TRUCK = {
+    "passive": {"lateral": 8.3311, "yaw": 2.1157},
+    "clipped-nsv": {"lateral": 8.8591, "yaw": 6.6616},
+    "nsf": {"lateral": 8.9024, "yaw": 6.6616},
+}
+VEHICLE_SUSPENSIONS = ["passive", "passive-off", "clipped-nsv", "nsf"]
+COMFORT_SUSPENSIONS = ["passive", "clipped-nsv", "nsf"]
+LABELS = {
+    "passive": "passive hydraulic (System A)",
+    "passive-off": "MR passive-off (0 A)",
+    "clipped-nsv": "clipped NSV −15 kN/m, 10 kN·s/m (System B)",
+    "nsf": "NSF −15 kN/m, 500 N (System C)",
+}
+
+# SPEC §4 / thesis §5.2: (preset, description, thesis displacement / acceleration reduction %,
+# thesis figures).
+QUARTER_CAR_LAWS: List[Tuple[str, str, str, str]] = [
+    ("active-skyhook", "skyhook 50 kN·s/m (ideal)", "25 / 26", "5.3, 5.4"),
+    ("active-nsv", "NSV −140 kN/m, 18 kN·s/m (ideal)", "≈ skyhook", "5.5, 5.6"),
+    ("active-nsv-300", "NSV −300 kN/m, 18 kN·s/m (ideal)", "52 / 52", "5.7, 5.8"),
+    ("clipped-nsv", "clipped NSV −140 kN/m, 18 kN·s/m (MR)", "28 / 17", "5.9"),
+    ("nsf", "NSF −140 kN/m, 1.8 kN (MR)", "32 / 17", "5.12, 5.13"),
+    ("active-nsf", "NSF −140 kN/m, 1.8 kN (ideal)", "—", "—"),
+    ("skyhook", "clipped skyhook 50 kN·s/m (MR)", "—", "—"),
+    ("passive-off", "MR passive-off (0 A)", "—", "—"),
+]
+DAMPER_PARAMETERS = "VEP model, thesis Table 4.2 (CRH3 type-C damper)"
+
+
+@dataclasses.dataclass(frozen=True)
+class Settings:
+    """How much to simulate."""
+
+    #: Length of each 15-DOF run, s.
+    duration_s: float
+    #: Track seeds of the Table 5.5 comparison.
+    seeds: Tuple[int, ...]
+    #: Running speeds of the comfort sweep, km/h.
+    speeds_kmh: Tuple[float, ...]
+    #: Track seeds of the comfort sweep.
+    comfort_seeds: Tuple[int, ...]
+    #: Running speed of the Table 5.5 comparison, km/h.
+    speed_kmh: float = 300.0
+
+    @staticmethod
+    def full() -> "Settings":
+        return Settings(30.0, (1, 2, 3, 4, 5, 6, 7, 8), (200, 225, 250, 275, 300, 325, 350), (1, 2, 3))
+
+    @staticmethod
+    def quick() -> "Settings":
+        return Settings(6.0, (1, 2), (200, 275, 350), (1,))
+
+
+def _pyplot() -> Any:
+    """matplotlib.pyplot on the Agg backend (imported on first use: an optional dependency)."""
+    try:
+        import matplotlib
+    except ImportError as error:  # pragma: no cover - depends on the environment
+        raise SystemExit(
+            "mrtrain.validate needs matplotlib: pip install 'mrtrain[validate]'"
+        ) from error
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+class Report:
+    """Collects Markdown and writes figures into the output directory."""
+
+    def __init__(self, out: pathlib.Path) -> None:
+        self.out = out
+        self.lines: List[str] = []
+        self.figures: List[str] = []
+        self.plt = _pyplot()
+
+    def add(self, *lines: str) -> None:
+        self.lines.extend(lines)
+
+    def table(self, header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
+        self.lines.append("| " + " | ".join(header) + " |")
+        self.lines.append("|" + "---|" * len(header))
+        for row in rows:
+            self.lines.append("| " + " | ".join(row) + " |")
+        self.lines.append("")
+
+    def save(self, figure: Any, name: str, caption: str) -> None:
+        path = self.out / f"{name}.png"
+        figure.savefig(path, dpi=110)
+        self.plt.close(figure)
+        self.figures.append(path.name)
+        self.lines.extend([f"![{caption}]({path.name})", "", f"*{caption}*", ""])
+
+    def write(self) -> pathlib.Path:
+        path = self.out / "report.md"
+        path.write_text("\n".join(self.lines) + "\n", encoding="utf-8")
+        return path
+
+
+# --- damper ---------------------------------------------------------------------------------------
+
+
+def _loops(report: Report, cases: Sequence[Tuple[str, float, float, float]], name: str,
+           title: str, caption: str) -> List[List[str]]:
+    """One figure of loops (force–displacement left, force–velocity right) for the `cases`
+    (label, frequency Hz, amplitude m, current A); returns the summary rows."""
+    figure, (left, right) = report.plt.subplots(1, 2, figsize=(11, 4.4))
+    rows: List[List[str]] = []
+    for label, frequency, amplitude, current in cases:
+        loop = native.hysteresis_loop(frequency, amplitude, current)
+        left.plot(loop.x * 1e3, loop.force / 1e3, label=label)
+        right.plot(loop.v, loop.force / 1e3, label=label)
+        rows.append([
+            f"{frequency:g}", f"{amplitude * 1e3:g}", f"{current:g}",
+            f"{2 * np.pi * frequency * amplitude:.4f}", f"{loop.force_max / 1e3:.3f}",
+            f"{loop.force_min / 1e3:.3f}", f"{loop.dissipated_energy:.2f}",
+        ])
+    left.set(xlabel="displacement x (mm)", ylabel="damper force F (kN)", title="force–displacement")
+    right.set(xlabel="velocity ẋ (m/s)", ylabel="damper force F (kN)", title="force–velocity")
+    for axes in (left, right):
+        axes.grid(True, alpha=0.3)
+        axes.legend(fontsize=8)
+    figure.suptitle(f"{title}\n{DAMPER_PARAMETERS}; steady cycle (5th of 5), dt = 0.1 ms",
+                    fontsize=10)
+    figure.tight_layout()
+    report.save(figure, name, caption)
+    return rows
+
+
+def damper_section(report: Report) -> None:
+    report.add("## 1. MR damper hysteresis (thesis §4.3, Figs 4.6–4.13)", "",
+               f"{DAMPER_PARAMETERS}; sinusoidal displacement `x = A sin 2πft` from rest at "
+               "constant current, velocity amplitude `vm = 2πfA`; the fifth cycle is shown.", "")
+    rows: List[List[str]] = []
+    currents = [0.0, 0.4, 0.8, 1.0, 1.6, 2.0]
+    rows += _loops(report, [(f"{i:g} A", 3.0, 4e-3, i) for i in currents], "damper_current",
+                   "Current dependence: f = 3 Hz, A = 4 mm, i = 0 … 2 A",
+                   "Current dependence at 3 Hz, 4 mm (thesis Figs 4.6, 4.7)")
+    rows += _loops(report, [(f"{a:g} mm", 3.0, a * 1e-3, 0.8) for a in (2, 4, 6)],
+                   "damper_amplitude", "Amplitude dependence: f = 3 Hz, i = 0.8 A",
+                   "Amplitude dependence at 3 Hz, 0.8 A (thesis Figs 4.8, 4.9)")
+    rows += _loops(report, [(f"{f:g} Hz", f, 4e-3, 0.8) for f in (1, 3, 5)], "damper_frequency",
+                   "Frequency dependence: A = 4 mm, i = 0.8 A",
+                   "Frequency dependence at 4 mm, 0.8 A (thesis Figs 4.10, 4.11)")
+    rows += _loops(report, [
+        ("2 Hz, 4 mm, 0.8 A", 2.0, 4e-3, 0.8), ("4 Hz, 2 mm, 0.8 A", 4.0, 2e-3, 0.8),
+        ("2 Hz, 6 mm, 0.6 A", 2.0, 6e-3, 0.6), ("3 Hz, 4 mm, 0.6 A", 3.0, 4e-3, 0.6),
+    ], "damper_equal_vm", "Equal velocity amplitude pairs (vm = 50.3 mm/s; 75.4 mm/s)",
+        "Equal velocity-amplitude scenarios (thesis Figs 4.12, 4.13): the force–velocity loops "
+        "of each pair coincide")
+    report.add("Loop summary (peak forces and energy dissipated per cycle `∮ F dx`):", "")
+    report.table(["f (Hz)", "A (mm)", "i (A)", "vm (m/s)", "F max (kN)", "F min (kN)",
+                  "energy (J)"], rows)
+    report.add("Fig 4.13's pair follows its caption (3 Hz / 4 mm, equal `vm` with 2 Hz / 6 mm); "
+               "the thesis text's \"3 Hz, 6 mm\" would not share the velocity amplitude.", "")
+
+
+# --- quarter car ----------------------------------------------------------------------------------
+
+
+def quarter_car_section(report: Report) -> None:
+    passive = native.simulate_quarter_car("passive")
+    config = passive.config
+    plant = config["plant"]
+    parameters = (
+        f"Table 5.1: m_s = {plant['sprung_mass']:g} kg, k_s = {plant['suspension_stiffness']:g} "
+        f"N/m, c_s = {plant['passive_damping']:g} N·s/m, m_u = {plant['unsprung_mass']:g} kg, "
+        f"k_p = {plant['primary_stiffness']:g} N/m, c_p = {plant['primary_damping']:g} N·s/m; "
+        f"track {config['track_amplitude_m'] * 1e3:g} mm at {config['track_frequency_hz']:g} Hz, "
+        f"{config['duration_s']:g} s, dt = {config['dt_s'] * 1e3:g} ms"
+    )
+    report.add("## 2. Quarter car (SPEC §4, thesis §5.2, Figs 5.3–5.13)", "", parameters + ".",
+               "", f"Steady-state maxima over the last {config['steady_window_s']:g} s; reductions "
+               "`1 − max(law)/max(passive)` of |x_s| (about the static equilibrium) and |ẍ_s|. "
+               "'ideal' rows realise the law's force exactly; 'MR' rows run the MR damper model "
+               "with the controller (clipping to dissipative forces, inverse model).", "")
+    rows: List[List[str]] = [[
+        "passive 10 kN·s/m", "passive", f"{passive.max_displacement * 1e3:.3f}",
+        f"{passive.max_acceleration:.3f}", "0 / 0", "0 / 0", "—",
+    ]]
+    window = passive.time >= passive.time[-1] - config["steady_window_s"]
+    shown = passive.time >= passive.time[-1] - 3.0
+    ideal: List[Tuple[float, float]] = []  # (ours, thesis) reductions of the ideal rows, %
+    for preset, description, thesis, figures in QUARTER_CAR_LAWS:
+        result = native.simulate_quarter_car(preset)
+        displacement = 100 * (1 - result.max_displacement / passive.max_displacement)
+        acceleration = 100 * (1 - result.max_acceleration / passive.max_acceleration)
+        if preset.startswith("active-") and "/" in thesis:
+            numbers = [float(v) for v in thesis.split("/")]
+            ideal += [(displacement, numbers[0]), (acceleration, numbers[1])]
+        rows.append([description, f"`{preset}`", f"{result.max_displacement * 1e3:.3f}",
+                     f"{result.max_acceleration:.3f}", f"{displacement:.1f} / {acceleration:.1f}",
+                     thesis, figures])
+        if figures == "—":
+            continue
+        figure, axes = report.plt.subplots(2, 2, figsize=(11, 7))
+        for run, style, label in ((passive, "--", "passive"), (result, "-", preset)):
+            axes[0, 0].plot(run.time[shown], run.sprung_displacement[shown] * 1e3, style,
+                            label=label)
+            axes[0, 1].plot(run.time[shown], run.sprung_acceleration[shown], style, label=label)
+            axes[1, 0].plot(run.relative_displacement[window] * 1e3, run.force[window] / 1e3,
+                            style, label=label)
+            axes[1, 1].plot(run.relative_velocity[window], run.force[window] / 1e3, style,
+                            label=label)
+        if preset in ("clipped-nsv", "nsf"):
+            axes[1, 0].plot(result.relative_displacement[window] * 1e3,
+                            result.desired_force[window] / 1e3, ":", label="desired (unclipped)")
+            axes[1, 1].plot(result.relative_velocity[window], result.desired_force[window] / 1e3,
+                            ":", label="desired (unclipped)")
+        axes[0, 0].set(xlabel="time t (s)", ylabel="sprung displacement x_s (mm)")
+        axes[0, 1].set(xlabel="time t (s)", ylabel="sprung acceleration ẍ_s (m/s²)")
+        axes[1, 0].set(xlabel="damper displacement x_s − x_u (mm)", ylabel="force F (kN)")
+        axes[1, 1].set(xlabel="damper velocity ẋ_s − ẋ_u (m/s)", ylabel="force F (kN)")
+        for ax in axes.flat:
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=8)
+        figure.suptitle(
+            f"Quarter car, {description}: reduction {displacement:.1f} % / {acceleration:.1f} % "
+            f"(thesis {thesis})\n{parameters}", fontsize=9)
+        figure.tight_layout()
+        report.save(figure, f"quarter_car_{preset}",
+                    f"Quarter car, {description} against passive (thesis Figs {figures})")
+    report.add("### SPEC §4 table", "")
+    report.table(["law", "preset", "max abs(x_s) (mm)", "max abs(ẍ_s) (m/s²)",
+                  "ours: disp / acc reduction (%)", "thesis (%)", "thesis figs"], rows)
+    deviation = max(abs(value - thesis) for value, thesis in ideal)
+    report.add(f"The ideal rows with thesis numbers (skyhook, NSV −300) differ from them by at "
+               f"most {deviation:.1f} percentage points (SPEC §4 asks for ±5). The MR rows depend "
+               "on the damper model's passive-off (0 A) force, the floor the clipped laws cannot "
+               "go below; they are what the model gives, beside the thesis's numbers.", "")
+
+
+# --- 15-DOF vehicle -------------------------------------------------------------------------------
+
+
+def _mean_sd(values: Sequence[float]) -> Tuple[float, float]:
+    mean = statistics.fmean(values)
+    return mean, (statistics.stdev(values) if len(values) > 1 else 0.0)
+
+
+def _fmt(values: Sequence[float], digits: str = ".4f") -> str:
+    mean, sd = _mean_sd(values)
+    return f"{mean:{digits}} ± {sd:{digits}}" if len(values) > 1 else f"{mean:{digits}}"
+
+
+def vehicle_section(report: Report, settings: Settings) -> None:
+    seeds = list(settings.seeds)
+    run_options: Dict[str, Any] = {"duration_s": settings.duration_s,
+                                   "speed_kmh": settings.speed_kmh}
+    parameters = (f"CRH3 15-DOF (Tables 5.3, 5.4), {settings.speed_kmh:g} km/h, German "
+                  f"low-interference random track (2–200 m), {settings.duration_s:g} s, RK4 1 ms, "
+                  f"controller 1 kHz, seeds {seeds[0]}–{seeds[-1]}")
+    started = time.perf_counter()
+    runs = native.compare(VEHICLE_SUSPENSIONS, seeds=seeds, **run_options)
+    wall = time.perf_counter() - started
+    by: Dict[str, List[Dict[str, Any]]] = {name: [] for name in VEHICLE_SUSPENSIONS}
+    for entry in runs:
+        by[entry["suspension"]].append(entry["summary"])
+    report.add("## 3. CRH3 15-DOF vehicle (thesis §5.3, Tables 5.5, 5.6, Fig 5.19)", "",
+               parameters + f"; {len(runs)} runs in {wall:.1f} s (`mrtrain.compare`).", "",
+               "The thesis's track was measured and is unpublished, so absolute RMS values are "
+               "not comparable; the ratios to passive are. Values are mean ± standard deviation "
+               "over the seeds; a ratio is taken per seed, then averaged.", "")
+
+    def ratio(name: str, key: str, index: Optional[int] = None) -> List[float]:
+        def get(summary: Dict[str, Any]) -> float:
+            value = summary[key]
+            return float(value if index is None else value[index])
+        return [get(s) / get(p) for s, p in zip(by[name], by["passive"])]
+
+    def values(name: str, key: str, index: Optional[int] = None) -> List[float]:
+        return [float(s[key] if index is None else s[key][index]) for s in by[name]]
+
+    body_rows: List[List[str]] = []
+    for name in VEHICLE_SUSPENSIONS:
+        reference = THESIS_BODY.get(name)
+        cells = [LABELS[name]]
+        for key, axis in (("body_lateral_rms", "lateral"), ("body_yaw_rms", "yaw")):
+            cells += [_fmt(values(name, key)), _fmt(ratio(name, key), ".3f"),
+                    f"{reference[axis]:.4f}" if reference else "—",
+                    f"{reference[axis] / THESIS_BODY['passive'][axis]:.3f}" if reference else "—"]
+        cells += [_fmt(values(name, "body_roll_rms"), ".2e")]
+        body_rows.append(cells)
+    report.add("### Car body, RMS acceleration (Table 5.5 layout)", "")
+    report.table(["suspension", "lateral (m/s²)", "ratio", "thesis", "thesis ratio",
+                  "yaw (rad/s²)", "ratio", "thesis", "thesis ratio", "roll (rad/s²)"], body_rows)
+    truck_rows: List[List[str]] = []
+    for name in VEHICLE_SUSPENSIONS:
+        reference = THESIS_TRUCK.get(name)
+        cells = [LABELS[name]]
+        for key, axis in (("truck_lateral_rms", "lateral"), ("truck_yaw_rms", "yaw")):
+            cells += [_fmt(values(name, key, 0), ".3f"), _fmt(ratio(name, key, 0), ".3f"),
+                    f"{reference[axis]:.4f}" if reference else "—",
+                    f"{reference[axis] / THESIS_TRUCK['passive'][axis]:.3f}" if reference else "—"]
+        truck_rows.append(cells)
+    report.add("### Leading truck, RMS acceleration (Table 5.6 layout)", "")
+    report.table(["suspension", "lateral (m/s²)", "ratio", "thesis", "thesis ratio",
+                  "yaw (rad/s²)", "ratio", "thesis", "thesis ratio"], truck_rows)
+
+    # Ratio chart with the thesis's ratios.
+    plt = report.plt
+    figure, axes = plt.subplots(1, 2, figsize=(11, 4))
+    names = VEHICLE_SUSPENSIONS[1:]
+    for ax, (key, axis) in zip(axes, (("body_lateral_rms", "lateral"), ("body_yaw_rms", "yaw"))):
+        stats = [_mean_sd(ratio(n, key)) for n in names]
+        positions = np.arange(len(names))
+        ax.bar(positions - 0.2, [m for m, _ in stats], 0.4, yerr=[s for _, s in stats],
+               capsize=4, label="ours (mean ± sd over seeds)")
+        thesis_ratios = [THESIS_BODY[n][axis] / THESIS_BODY["passive"][axis] if n in THESIS_BODY
+                  else np.nan for n in names]
+        ax.bar(positions + 0.2, thesis_ratios, 0.4, label="thesis Table 5.5")
+        ax.axhline(1.0, color="k", lw=0.8)
+        ax.set_xticks(positions, names)
+        ax.set(ylabel=f"RMS car-body {axis} acceleration / passive (–)",
+               title=f"car-body {axis} acceleration ratio")
+        ax.legend(fontsize=8)
+        ax.grid(True, axis="y", alpha=0.3)
+    figure.suptitle(parameters, fontsize=9)
+    figure.tight_layout()
+    report.save(figure, "vehicle_ratios", "RMS car-body acceleration ratios to passive "
+                "(thesis Table 5.5)")
+
+    # Amplitude spectra (Fig 5.19), on the first seed.
+    figure, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for name in ("passive", "clipped-nsv", "nsf"):
+        result = native.simulate_vehicle(name, seed=seeds[0], **run_options)
+        for ax, column, unit in zip(axes, ("a_y_c", "a_phi_c"), ("m/s²", "rad/s²")):
+            frequency, amplitude = result.amplitude_spectrum(column)
+            band = (frequency > 0) & (frequency <= 10.0)
+            ax.plot(frequency[band], amplitude[band], lw=0.8, label=LABELS[name])
+            ax.set(xlabel="frequency (Hz)", ylabel=f"amplitude ({unit})")
+    axes[0].set_title("(a) car-body lateral acceleration ÿ_c")
+    axes[1].set_title("(b) car-body yaw acceleration φ̈_c")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    figure.suptitle(f"Amplitude spectra (one-sided, rectangular window), seed {seeds[0]}\n"
+                    + parameters, fontsize=9)
+    figure.tight_layout()
+    report.save(figure, "vehicle_spectra", "Car-body acceleration amplitude spectra "
+                "(thesis Fig 5.19)")
+
+
+def comfort_section(report: Report, settings: Settings) -> None:
+    speeds = list(settings.speeds_kmh)
+    seeds = list(settings.comfort_seeds)
+    n_y: Dict[str, List[Tuple[float, float]]] = {n: [] for n in COMFORT_SUSPENSIONS}
+    for speed in speeds:
+        rows = native.compare(COMFORT_SUSPENSIONS, seeds=seeds, speed_kmh=speed,
+                              duration_s=settings.duration_s)
+        for name in COMFORT_SUSPENSIONS:
+            comfort = [r["summary"]["floor_comfort"] for r in rows if r["suspension"] == name]
+            n_y[name].append((statistics.fmean(c[0]["n_y"] for c in comfort),
+                              statistics.fmean(c[1]["n_y"] for c in comfort)))
+    parameters = (f"CRH3 15-DOF, German low-interference track, {settings.duration_s:g} s runs, "
+                  f"mean over seeds {', '.join(map(str, seeds))}; N_y = 6·a_YP95 "
+                  "(Wd-weighted 5 s RMS, 95th percentile) at the floor over each truck centre")
+    report.add("## 4. Ride comfort against speed", "", parameters + ".", "")
+    figure, ax = report.plt.subplots(figsize=(7.5, 4.5))
+    for name in COMFORT_SUSPENSIONS:
+        lead = [v[0] for v in n_y[name]]
+        trail = [v[1] for v in n_y[name]]
+        line = ax.plot(speeds, lead, "o-", label=f"{name}, leading")[0]
+        ax.plot(speeds, trail, "s--", color=line.get_color(), label=f"{name}, trailing")
+    ax.set(xlabel="running speed (km/h)", ylabel="lateral comfort N_y = 6·a_YP95 (–)",
+           title="Floor-point lateral ride comfort")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    figure.suptitle(parameters, fontsize=7)
+    figure.tight_layout()
+    report.save(figure, "comfort_vs_speed", "Lateral ride comfort N_y at the floor points "
+                "against speed")
+    header = ["speed (km/h)"] + [f"{n} lead / trail" for n in COMFORT_SUSPENSIONS]
+    table = [[f"{speed:g}"] + [f"{n_y[n][k][0]:.3f} / {n_y[n][k][1]:.3f}"
+                               for n in COMFORT_SUSPENSIONS] for k, speed in enumerate(speeds)]
+    report.table(header, table)
+    report.add("UIC 513 scale: N < 1 very good, < 2 good, < 4 medium, < 5 poor. Runs shorter "
+               "than the standard's 5 min have few windows, so the 95th percentile is rough.", "")
+
+
+def run(out: pathlib.Path, settings: Settings, quick: bool) -> pathlib.Path:
+    """Runs every section, writing figures and ``report.md`` into `out`; returns the report."""
+    out.mkdir(parents=True, exist_ok=True)
+    report = Report(out)
+    started = time.perf_counter()
+    report.add("# mrtrain validation against the thesis", "",
+               f"mrtrain {native.__version__}; "
+               f"`python -m mrtrain.validate{' --quick' if quick else ''}`; "
+               f"15-DOF runs of {settings.duration_s:g} s, seeds {list(settings.seeds)}, comfort "
+               f"speeds {list(settings.speeds_kmh)} km/h. SI units unless stated.", "")
+    damper_section(report)
+    quarter_car_section(report)
+    vehicle_section(report, settings)
+    comfort_section(report, settings)
+    report.add("---", "", f"Figures: {', '.join(report.figures)}. "
+               f"Generated in {time.perf_counter() - started:.1f} s.")
+    return report.write()
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m mrtrain.validate",
+        description="Regenerate the thesis comparisons as PNG figures and a Markdown report.")
+    parser.add_argument("--out", type=pathlib.Path, default=pathlib.Path("mrtrain-validate"),
+                        help="output directory (default: mrtrain-validate)")
+    parser.add_argument("--quick", action="store_true",
+                        help="short runs (6 s, 2 seeds, 3 speeds) for CI")
+    arguments = parser.parse_args(argv)
+    settings = Settings.quick() if arguments.quick else Settings.full()
+    report = run(arguments.out, settings, arguments.quick)
+    print(f"wrote {report} and {len(list(arguments.out.glob('*.png')))} figures")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
