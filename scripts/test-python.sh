@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Python package's test: `pip install ".[test]"` from the repo root into a fresh venv (which
+# The Python package's test: `pip install ".[test,validate]"` from the repo root into a fresh venv (which
 # builds the wheel with maturin, release profile, into the shared target dir), then its pytest
 # suite with warnings as errors. Also builds the `mrtrain` CLI that the suite compares against.
 # Needs python3 (>= 3.9) with the venv module, cargo, and PyPI for maturin/numpy/pytest/mcap.
