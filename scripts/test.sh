@@ -29,8 +29,11 @@ if rustup target add thumbv7em-none-eabihf >/dev/null 2>&1; then
     echo "no-std probe linked for thumbv7em-none-eabihf (Cortex-M4F)"
 else
     echo "thumbv7em-none-eabihf not installable here; linking the probe for the host with panic=abort"
-    RUSTFLAGS="-C panic=abort -C link-arg=-nostartfiles" \
-        cargo build --release --manifest-path "$probe" --target-dir target/no-std-probe-host
+    host=$(rustc -vV | sed -n 's/^host: //p')
+    # --target keeps RUSTFLAGS off build scripts; -nostartfiles: the probe brings its own _start.
+    RUSTFLAGS="-C panic=abort -C link-arg=-nostartfiles -C link-arg=-lc" \
+        cargo build --release --manifest-path "$probe" --target "$host" \
+        --target-dir target/no-std-probe-host
     echo "no-std probe linked for the host"
 fi
 

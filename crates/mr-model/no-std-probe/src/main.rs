@@ -118,3 +118,10 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
         core::hint::spin_loop();
     }
 }
+
+/// A hosted target's precompiled `core` refers to the unwinding personality even with
+/// `panic = "abort"` (only the bare-metal build needs none). The probe never unwinds, so an
+/// empty one satisfies the linker for the host fallback of `scripts/test.sh`.
+#[cfg(not(target_os = "none"))]
+#[unsafe(no_mangle)]
+pub extern "C" fn rust_eh_personality() {}
