@@ -308,6 +308,10 @@ def test_quarter_car_result_arrays_and_overrides() -> None:
         ({"track": (np.arange(3.0), np.zeros(3, complex), np.zeros(3))}, TypeError, "track[1]"),
         ({"track": (np.array([0.0, 2.0, 1.0]), np.zeros(3), np.zeros(3))}, ValueError, "distance"),
         ({"track": (np.arange(3.0), np.zeros(3), np.zeros(3)), "seed": 2}, ValueError, "seed"),
+        ({"seed": -1}, ValueError, "seed"),
+        ({"seed": 2**64}, ValueError, "seed"),
+        ({"seed": 1.5}, TypeError, "seed"),
+        ({"seed": True}, TypeError, "seed"),
     ],
 )
 def test_bad_vehicle_input_names_the_field(kwargs: Dict[str, Any], error: type, name: str) -> None:
@@ -335,6 +339,14 @@ def test_bad_batch_and_result_requests() -> None:
         mrtrain.compare(["passive"], seeds=[])
     with pytest.raises(ValueError, match="threads"):
         mrtrain.compare(["passive"], duration_s=0.5, threads=0)
+    with pytest.raises(ValueError, match="threads"):
+        mrtrain.compare(["passive"], duration_s=0.5, threads=-2)
+    with pytest.raises(ValueError, match=r"seeds\[1\]"):
+        mrtrain.compare(["passive"], seeds=[1, -1], duration_s=0.5)
+    with pytest.raises(TypeError, match="seeds"):
+        mrtrain.compare(["passive"], seeds=3, duration_s=0.5)
+    # any iterable of integers, NumPy's included
+    assert len(mrtrain.compare(["passive"], seeds=np.arange(1, 3), duration_s=0.1)) == 2
     with pytest.raises(TypeError, match="suspensions"):
         mrtrain.compare("passive", duration_s=0.5)
     with pytest.raises(ValueError, match=r"suspensions\[1\]"):

@@ -318,3 +318,23 @@ pub fn to_python<'py, T: serde::Serialize>(
         .map_err(|e| PyValueError::new_err(format!("cannot convert to Python: {e}")))?;
     json_to_python(py, &json)
 }
+
+/// Reads a non-negative integer argument (a seed, a count): `TypeError` unless it is an integer
+/// (Python `int` or NumPy integer; bools and floats are refused), `ValueError` if it is negative
+/// or does not fit 64 bits — both naming the argument `name`.
+pub fn unsigned(value: &Bound<'_, PyAny>, name: &str) -> PyResult<u64> {
+    let py = value.py();
+    if value.is_instance_of::<pyo3::types::PyBool>() || !value.hasattr("__index__")? {
+        return Err(PyTypeError::new_err(format!(
+            "`{name}` must be an integer, got {}",
+            type_name(value)
+        )));
+    }
+    value.extract::<u64>().map_err(|error| {
+        if error.is_instance_of::<pyo3::exceptions::PyOverflowError>(py) {
+            PyValueError::new_err(format!("`{name}` = {value} must be in 0 ..= 2^64 − 1"))
+        } else {
+            PyTypeError::new_err(format!("`{name}` must be an integer: {error}"))
+        }
+    })
+}

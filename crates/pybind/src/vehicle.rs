@@ -148,7 +148,8 @@ struct RunOptions<'a, 'py> {
 #[derive(Clone)]
 struct Run {
     config: SimulationConfig,
-    rails: Option<SampledRails>,
+    /// Measured rails (shared by the runs of a batch, not copied).
+    rails: Option<std::sync::Arc<Track>>,
 }
 
 impl RunOptions<'_, '_> {
@@ -185,7 +186,9 @@ impl RunOptions<'_, '_> {
         if let Some(track) = self.track.filter(|t| !t.is_none()) {
             match track_from(track)? {
                 TrackArgument::Config(track) => config.track = track,
-                TrackArgument::Arrays(measured) => rails = Some(measured),
+                TrackArgument::Arrays(measured) => {
+                    rails = Some(std::sync::Arc::new(Track::Sampled(measured)));
+                }
             }
         }
         if let Some(name) = self.spectrum {
@@ -199,7 +202,7 @@ impl RunOptions<'_, '_> {
 /// The random track of `config`, or a `ValueError` naming `argument` (which needs one).
 fn random_track<'c>(
     config: &'c mut SimulationConfig,
-    rails: &Option<SampledRails>,
+    rails: &Option<std::sync::Arc<Track>>,
     argument: &str,
 ) -> PyResult<&'c mut vehicle::track::RandomTrack> {
     match (&mut config.track, rails) {
@@ -227,7 +230,7 @@ impl Run {
     /// Runs it (no GIL needed).
     fn simulate(&self) -> Result<SimulationResult, SimulationError> {
         match &self.rails {
-            Some(rails) => simulate_on_track(&self.config, &Track::Sampled(rails.clone())),
+            Some(track) => simulate_on_track(&self.config, track),
             None => simulate(&self.config),
         }
     }
@@ -282,8 +285,11 @@ pub struct VehicleResult {
 }
 
 impl VehicleResult {
-    fn new(result: SimulationResult, label: String, rails: Option<&SampledRails>) -> Self {
-        let measured = rails.map(|r| (r.left().len(), r.start_m(), r.end_m()));
+    fn new(result: SimulationResult, label: String, track: Option<&Track>) -> Self {
+        let measured = match track {
+            Some(Track::Sampled(r)) => Some((r.left().len(), r.start_m(), r.end_m())),
+            _ => None,
+        };
         Self { result, label, measured }
     }
 
@@ -492,14 +498,15 @@ pub fn simulate_vehicle(
     speed_m_s: Option<f64>,
     duration_s: Option<f64>,
     dt_s: Option<f64>,
-    seed: Option<u64>,
+    seed: Option<&Bound<'_, PyAny>>,
     spectrum: Option<&str>,
     track: Option<&Bound<'_, PyAny>>,
     config: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<VehicleResult> {
     let options = RunOptions { speed_kmh, speed_m_s, duration_s, dt_s, spectrum, track, config };
     let mut run = options.build()?;
-    if let Some(seed) = seed {
+    if let Some(seed) = seed.filter(|s| !s.is_none()) {
+        let seed = crate::convert::unsigned(seed, "seed")?;
         random_track(&mut run.config, &run.rails, "seed")?.seed = seed;
     }
     let mut label = "configured".to_string();
@@ -512,7 +519,7 @@ pub fn simulate_vehicle(
     }
     run.validate()?;
     let result = py.detach(|| run.simulate()).map_err(simulation_error)?;
-    Ok(VehicleResult::new(result, label, run.rails.as_ref()))
+    Ok(VehicleResult::new(result, label, run.rails.as_deref()))
 }
 
 /// A batch of 15-DOF runs: every suspension of `suspensions` (preset names, schema dicts or
@@ -531,7 +538,7 @@ pub fn simulate_vehicle(
 pub fn compare<'py>(
     py: Python<'py>,
     suspensions: Option<&Bound<'py, PyAny>>,
-    seeds: Option<Vec<u64>>,
+    seeds: Option<&Bound<'py, PyAny>>,
     speed_kmh: Option<f64>,
     speed_m_s: Option<f64>,
     duration_s: Option<f64>,
@@ -539,7 +546,7 @@ pub fn compare<'py>(
     spectrum: Option<&str>,
     track: Option<&Bound<'py, PyAny>>,
     config: Option<&Bound<'py, PyAny>>,
-    threads: Option<usize>,
+    threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
     let options = RunOptions { speed_kmh, speed_m_s, duration_s, dt_s, spectrum, track, config };
     let base = options.build()?;
@@ -568,12 +575,33 @@ pub fn compare<'py>(
     if chosen.is_empty() {
         return Err(PyValueError::new_err("`suspensions` must name at least one suspension"));
     }
-    let seed_list: Vec<Option<u64>> = match &seeds {
-        Some(seeds) if seeds.is_empty() => {
-            return Err(PyValueError::new_err("`seeds` must hold at least one seed (or be None)"));
-        }
-        Some(seeds) => seeds.iter().copied().map(Some).collect(),
+    let seed_list: Vec<Option<u64>> = match seeds.filter(|s| !s.is_none()) {
         None => vec![None],
+        Some(seeds) => {
+            let not_a_list = || {
+                PyTypeError::new_err(format!(
+                    "`seeds` must be a list of integers, got {}",
+                    type_name(seeds)
+                ))
+            };
+            if seeds.is_instance_of::<pyo3::types::PyString>() {
+                return Err(not_a_list());
+            }
+            let list = seeds
+                .try_iter()
+                .map_err(|_| not_a_list())?
+                .enumerate()
+                .map(|(i, seed)| {
+                    Ok(Some(crate::convert::unsigned(&seed?, &format!("seeds[{i}]"))?))
+                })
+                .collect::<PyResult<Vec<_>>>()?;
+            if list.is_empty() {
+                return Err(PyValueError::new_err(
+                    "`seeds` must hold at least one seed (or be None)",
+                ));
+            }
+            list
+        }
     };
     let mut runs: Vec<(Run, String, Option<u64>)> = Vec::new();
     for &seed in &seed_list {
@@ -587,9 +615,11 @@ pub fn compare<'py>(
             runs.push((run, label.clone(), seed));
         }
     }
-    let threads = match threads {
-        Some(0) => return Err(PyValueError::new_err("`threads` = 0 must be >= 1")),
-        Some(n) => n,
+    let threads = match threads.filter(|t| !t.is_none()) {
+        Some(value) => match crate::convert::unsigned(value, "threads")? {
+            0 => return Err(PyValueError::new_err("`threads` = 0 must be >= 1")),
+            n => usize::try_from(n).unwrap_or(usize::MAX),
+        },
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     }
     .min(runs.len());
