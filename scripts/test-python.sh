@@ -12,7 +12,7 @@ venv="$repo/.venv-test"
 
 if [ -z "${MRTRAIN_CLI:-}" ]; then
     echo "--> Rust CLI (reference for the comparison tests)"
-    cargo build --release --locked --bin mrtrain
+    cargo build --release --locked -p mrtrain -p ecu --bins
     export MRTRAIN_CLI="$CARGO_TARGET_DIR/release/mrtrain"
 else
     echo "--> Rust CLI given: MRTRAIN_CLI=$MRTRAIN_CLI"
