@@ -27,6 +27,7 @@ import dataclasses
 import pathlib
 import statistics
 import sys
+import textwrap
 import time
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
@@ -82,16 +83,27 @@ class Settings:
     speeds_kmh: Tuple[float, ...]
     #: Track seeds of the comfort sweep.
     comfort_seeds: Tuple[int, ...]
+    #: Length of each run of the comfort sweep, s (a 5 s window per N_y sample).
+    comfort_duration_s: float
     #: Running speed of the Table 5.5 comparison, km/h.
     speed_kmh: float = 300.0
 
     @staticmethod
     def full() -> "Settings":
-        return Settings(30.0, (1, 2, 3, 4, 5, 6, 7, 8), (200, 225, 250, 275, 300, 325, 350), (1, 2, 3))
+        """The thesis's 30 s runs over 10 seeds; 60 s runs (12 windows) for the comfort sweep."""
+        speeds = (200.0, 225.0, 250.0, 275.0, 300.0, 325.0, 350.0)
+        return Settings(30.0, tuple(range(1, 11)), speeds, (1, 2, 3), 60.0)
 
     @staticmethod
     def quick() -> "Settings":
-        return Settings(6.0, (1, 2), (200, 275, 350), (1,))
+        """Short runs for CI."""
+        return Settings(6.0, (1, 2), (200.0, 275.0, 350.0), (1,), 6.0)
+
+
+def _suptitle(figure: Any, text: str, width: int, fontsize: float = 9) -> None:
+    """A figure title wrapped to `width` characters per line."""
+    lines = [textwrap.fill(line, width) for line in text.split("\n")]
+    figure.suptitle("\n".join(lines), fontsize=fontsize)
 
 
 def _pyplot() -> Any:
@@ -163,8 +175,8 @@ def _loops(report: Report, cases: Sequence[Tuple[str, float, float, float]], nam
     for axes in (left, right):
         axes.grid(True, alpha=0.3)
         axes.legend(fontsize=8)
-    figure.suptitle(f"{title}\n{DAMPER_PARAMETERS}; steady cycle (5th of 5), dt = 0.1 ms",
-                    fontsize=10)
+    _suptitle(figure, f"{title}\n{DAMPER_PARAMETERS}; steady cycle (5th of 5), dt = 0.1 ms",
+              120, 10)
     figure.tight_layout()
     report.save(figure, name, caption)
     return rows
@@ -257,9 +269,8 @@ def quarter_car_section(report: Report) -> None:
         for ax in axes.flat:
             ax.grid(True, alpha=0.3)
             ax.legend(fontsize=8)
-        figure.suptitle(
-            f"Quarter car, {description}: reduction {displacement:.1f} % / {acceleration:.1f} % "
-            f"(thesis {thesis})\n{parameters}", fontsize=9)
+        _suptitle(figure, f"Quarter car, {description}: reduction {displacement:.1f} % / "
+                  f"{acceleration:.1f} % (thesis {thesis})\n{parameters}", 130)
         figure.tight_layout()
         report.save(figure, f"quarter_car_{preset}",
                     f"Quarter car, {description} against passive (thesis Figs {figures})")
@@ -358,7 +369,7 @@ def vehicle_section(report: Report, settings: Settings) -> None:
                title=f"car-body {axis} acceleration ratio")
         ax.legend(fontsize=8)
         ax.grid(True, axis="y", alpha=0.3)
-    figure.suptitle(parameters, fontsize=9)
+    _suptitle(figure, parameters, 130)
     figure.tight_layout()
     report.save(figure, "vehicle_ratios", "RMS car-body acceleration ratios to passive "
                 "(thesis Table 5.5)")
@@ -377,8 +388,8 @@ def vehicle_section(report: Report, settings: Settings) -> None:
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    figure.suptitle(f"Amplitude spectra (one-sided, rectangular window), seed {seeds[0]}\n"
-                    + parameters, fontsize=9)
+    _suptitle(figure, f"Amplitude spectra (one-sided, rectangular window), seed {seeds[0]}\n"
+              + parameters, 130)
     figure.tight_layout()
     report.save(figure, "vehicle_spectra", "Car-body acceleration amplitude spectra "
                 "(thesis Fig 5.19)")
@@ -390,16 +401,16 @@ def comfort_section(report: Report, settings: Settings) -> None:
     n_y: Dict[str, List[Tuple[float, float]]] = {n: [] for n in COMFORT_SUSPENSIONS}
     for speed in speeds:
         rows = native.compare(COMFORT_SUSPENSIONS, seeds=seeds, speed_kmh=speed,
-                              duration_s=settings.duration_s)
+                              duration_s=settings.comfort_duration_s)
         for name in COMFORT_SUSPENSIONS:
             comfort = [r["summary"]["floor_comfort"] for r in rows if r["suspension"] == name]
             n_y[name].append((statistics.fmean(c[0]["n_y"] for c in comfort),
                               statistics.fmean(c[1]["n_y"] for c in comfort)))
-    parameters = (f"CRH3 15-DOF, German low-interference track, {settings.duration_s:g} s runs, "
+    parameters = (f"CRH3 15-DOF, German low-interference track, {settings.comfort_duration_s:g} s runs, "
                   f"mean over seeds {', '.join(map(str, seeds))}; N_y = 6·a_YP95 "
                   "(Wd-weighted 5 s RMS, 95th percentile) at the floor over each truck centre")
     report.add("## 4. Ride comfort against speed", "", parameters + ".", "")
-    figure, ax = report.plt.subplots(figsize=(7.5, 4.5))
+    figure, ax = report.plt.subplots(figsize=(8, 5))
     for name in COMFORT_SUSPENSIONS:
         lead = [v[0] for v in n_y[name]]
         trail = [v[1] for v in n_y[name]]
@@ -409,7 +420,7 @@ def comfort_section(report: Report, settings: Settings) -> None:
            title="Floor-point lateral ride comfort")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
-    figure.suptitle(parameters, fontsize=7)
+    _suptitle(figure, parameters, 100, 8)
     figure.tight_layout()
     report.save(figure, "comfort_vs_speed", "Lateral ride comfort N_y at the floor points "
                 "against speed")
@@ -429,8 +440,10 @@ def run(out: pathlib.Path, settings: Settings, quick: bool) -> pathlib.Path:
     report.add("# mrtrain validation against the thesis", "",
                f"mrtrain {native.__version__}; "
                f"`python -m mrtrain.validate{' --quick' if quick else ''}`; "
-               f"15-DOF runs of {settings.duration_s:g} s, seeds {list(settings.seeds)}, comfort "
-               f"speeds {list(settings.speeds_kmh)} km/h. SI units unless stated.", "")
+               f"15-DOF runs of {settings.duration_s:g} s, seeds {list(settings.seeds)}; comfort "
+               f"sweep {settings.comfort_duration_s:g} s runs at "
+               f"{', '.join(f'{v:g}' for v in settings.speeds_kmh)} km/h. SI units unless "
+               "stated.", "")
     damper_section(report)
     quarter_car_section(report)
     vehicle_section(report, settings)
@@ -447,7 +460,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument("--out", type=pathlib.Path, default=pathlib.Path("mrtrain-validate"),
                         help="output directory (default: mrtrain-validate)")
     parser.add_argument("--quick", action="store_true",
-                        help="short runs (6 s, 2 seeds, 3 speeds) for CI")
+                        help="short runs (6 s, 2 seeds, 3 speeds) for CI; default: 30 s runs "
+                             "over 10 seeds, comfort from 60 s runs at 7 speeds")
     arguments = parser.parse_args(argv)
     settings = Settings.quick() if arguments.quick else Settings.full()
     report = run(arguments.out, settings, arguments.quick)
