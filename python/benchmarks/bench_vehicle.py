@@ -88,6 +88,12 @@ def main() -> None:
         print(f"   Python / Rust = {py_median / rust:.3f} ({100 * overhead:+.1f} %): "
               f"{verdict} the 10 % budget")
 
+    # The fixed cost of a call (argument handling, configuration, validation, result object):
+    # a 1-sample run on an ideal track.
+    tiny = timed(lambda: mrtrain.simulate_vehicle(duration_s=1e-3, track={"kind": "ideal"}), 200)
+    print(f"   fixed cost of a call (1-step run, ideal track): median "
+          f"{statistics.median(tiny) * 1e6:.0f} µs")
+
     seeds = list(range(1, arguments.batch // len(SUSPENSIONS) + 1))
     runs = len(seeds) * len(SUSPENSIONS)
     print(f"\n2. batch of {runs} runs of 30 s ({len(SUSPENSIONS)} suspensions × {len(seeds)} seeds)")
@@ -96,23 +102,35 @@ def main() -> None:
     one = time.perf_counter() - started
     print(f"   mrtrain.compare, 1 thread:  {one:.2f} s ({one / runs * 1e3:.0f} ms per run)")
 
-    progress = {"count": 0}
-    stop = threading.Event()
-
-    def spin() -> None:
-        while not stop.is_set():
-            progress["count"] += 1
-
-    spinner = threading.Thread(target=spin)
-    spinner.start()
     started = time.perf_counter()
     parallel = mrtrain.compare(SUSPENSIONS, seeds=seeds)
     many = time.perf_counter() - started
-    stop.set()
-    spinner.join()
     assert [r["summary"] for r in parallel] == [r["summary"] for r in sequential]
     print(f"   mrtrain.compare, {cores} threads: {many:.2f} s, speed-up {one / many:.2f}× "
-          f"(identical summaries); a Python thread counted to {progress['count']:,} meanwhile")
+          "(identical summaries)")
+
+    # The GIL is released during a batch: a pure-Python loop on another thread keeps running.
+    def spin_while(work: Callable[[], object]) -> float:
+        """Iterations per second of a pure-Python loop on another thread while `work` runs."""
+        count = [0]
+        stop = threading.Event()
+
+        def spin() -> None:
+            while not stop.is_set():
+                count[0] += 1
+
+        spinner = threading.Thread(target=spin)
+        started = time.perf_counter()
+        spinner.start()
+        work()
+        stop.set()
+        spinner.join()
+        return count[0] / (time.perf_counter() - started)
+
+    alone = spin_while(lambda: time.sleep(1.0))
+    beside = spin_while(lambda: mrtrain.compare(SUSPENSIONS, seeds=seeds, threads=1))
+    print(f"   a Python loop on another thread runs at {beside / alone:.0%} of its idle-machine "
+          "speed during compare(threads=1) (the GIL is released)")
 
     jobs = [(name, seed) for seed in seeds for name in SUSPENSIONS]
     started = time.perf_counter()
