@@ -303,3 +303,45 @@ impl SimulationConfig {
         Ok(grid)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn law_of(suspension: Option<Suspension>) -> (bool, LawConfig<f64>) {
+        match suspension {
+            Some(Suspension::Mr { controller }) => (true, controller.law),
+            Some(Suspension::Active { law }) => (false, law),
+            other => panic!("not a law: {other:?}"),
+        }
+    }
+
+    /// SPEC §4 gains: skyhook 50 kN·s/m, NSV −140 (−300) kN/m & 18 kN·s/m, NSF −140 kN/m & 1.8 kN.
+    #[test]
+    fn quarter_car_presets_carry_the_spec_gains() {
+        let q = Suspension::quarter_car_preset;
+        let nsv = |stiffness| LawConfig::Nsv(NsvGains { stiffness, damping: 18e3 });
+        let nsf = LawConfig::Nsf(NsfGains { stiffness: -140e3, friction: 1.8e3 });
+        let skyhook = LawConfig::Skyhook(SkyhookGains { damping: 50e3 });
+        assert_eq!(law_of(q("clipped-nsv")), (true, nsv(-140e3)));
+        assert_eq!(law_of(q("nsv")), (true, nsv(-140e3)));
+        assert_eq!(law_of(q("nsf")), (true, nsf));
+        assert_eq!(law_of(q("skyhook")), (true, skyhook));
+        assert_eq!(law_of(q("active-nsv")), (false, nsv(-140e3)));
+        assert_eq!(law_of(q("active-nsv-300")), (false, nsv(-300e3)));
+        assert_eq!(law_of(q("active-nsf")), (false, nsf));
+        assert_eq!(law_of(q("active-skyhook")), (false, skyhook));
+        // the NSV/NSF names differ from the vehicle presets (−15 kN/m); skyhook's default gain
+        // is already the quarter car's 50 kN·s/m; every other name falls back
+        for name in ["clipped-nsv", "nsv", "nsf", "active-nsv", "active-nsv-300", "active-nsf"] {
+            assert_ne!(q(name), Suspension::preset(name), "{name}");
+        }
+        assert_eq!(q("active-skyhook"), Suspension::preset("active-skyhook"));
+        for name in ["passive", "passive-off", "passive-on", "groundhook", "active-nsv"] {
+            if !Suspension::QUARTER_CAR_PRESETS.contains(&name) {
+                assert_eq!(q(name), Suspension::preset(name), "{name}");
+            }
+        }
+        assert_eq!(q("bogus"), None);
+    }
+}
