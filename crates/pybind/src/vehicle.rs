@@ -47,7 +47,12 @@ fn suspension_from(
     presets: Presets,
 ) -> PyResult<(Suspension, String)> {
     if let Ok(controller) = value.cast::<Controller>() {
-        let config = controller.borrow().config();
+        let config = controller
+            .try_borrow()
+            .map_err(|_| {
+                PyValueError::new_err(format!("`{name}`: the Controller is in use by another call"))
+            })?
+            .config();
         let label = format!("mr-{}", controller.getattr("law")?.extract::<String>()?);
         return Ok((Suspension::Mr { controller: config }, label));
     }
@@ -111,9 +116,11 @@ fn track_from(value: &Bound<'_, PyAny>) -> PyResult<TrackArgument> {
     let names = ["track[0] (distance)", "track[1] (left)", "track[2] (right)"];
     let mut arrays: [Vec<f64>; 3] = Default::default();
     for (k, slot) in arrays.iter_mut().enumerate() {
-        let samples = Samples::extract_array(&value.get_item(k)?, names[k], 2)?;
-        Samples::Array(samples.clone()).require_finite(names[k])?;
-        *slot = samples;
+        let samples = Samples::Array(Samples::extract_array(&value.get_item(k)?, names[k], 2)?);
+        samples.require_finite(names[k])?;
+        if let Samples::Array(values) = samples {
+            *slot = values;
+        }
     }
     let [distance, left, right] = arrays;
     let rails = SampledRails::from_table(distance, left, right)
