@@ -213,6 +213,50 @@ def damper_section(report: Report) -> None:
 # --- quarter car ----------------------------------------------------------------------------------
 
 
+def _modal_figure(report: Report, plant: Dict[str, float]) -> None:
+    """Thesis Figs 5.10, 5.11: natural frequencies of the undamped quarter car with the emulated
+    stiffness `k` added to `k_s` (eqs 5.19, 5.20), and the damping ratio of the sprung-mass mode
+    with `c_nsv` = 18 kN·s/m (the eigenvalues of eq 5.13's state matrix), against `k`."""
+    m = np.diag([plant["sprung_mass"], plant["unsprung_mass"]])
+    k_s, k_p, c_p = plant["suspension_stiffness"], plant["primary_stiffness"], plant["primary_damping"]
+    stiffness = np.linspace(-0.9 * k_s, 0.6 * k_s, 301)
+    low, high, zeta = [], [], []
+    for k in stiffness:
+        kk = np.array([[k_s + k, -(k_s + k)], [-(k_s + k), k_s + k + k_p]])
+        omega_squared = np.sort(np.linalg.eigvals(np.linalg.solve(m, kk)).real)
+        low.append(np.sqrt(omega_squared[0]) / (2 * np.pi))
+        high.append(np.sqrt(omega_squared[1]) / (2 * np.pi))
+        c = np.array([[18e3, -18e3], [-18e3, 18e3 + c_p]])
+        state = np.block([[np.zeros((2, 2)), np.eye(2)],
+                          [-np.linalg.solve(m, kk), -np.linalg.solve(m, c)]])
+        eigenvalues = np.linalg.eigvals(state)
+        pair = eigenvalues[eigenvalues.imag > 0]
+        sprung = pair[np.argmin(np.abs(pair))] if pair.size == 2 else np.nan
+        zeta.append(float(-sprung.real / abs(sprung)) if pair.size == 2 else np.nan)
+    figure, (left, right) = report.plt.subplots(1, 2, figsize=(11, 4))
+    left.plot(stiffness / 1e3, low, label="sprung-mass mode")
+    left.plot(stiffness / 1e3, high, label="unsprung-mass mode")
+    left.set(xlabel="emulated stiffness k (kN/m)", ylabel="natural frequency (Hz)",
+             title="undamped natural frequencies (eqs 5.19–5.25)")
+    right.plot(stiffness / 1e3, zeta)
+    right.set(xlabel="emulated stiffness k (kN/m)", ylabel="damping ratio ζ (–)",
+              title="sprung-mass mode, c = 18 kN·s/m")
+    for ax in (left, right):
+        for k in (-140.0, -300.0):
+            ax.axvline(k, color="grey", lw=0.8, ls=":")
+        ax.grid(True, alpha=0.3)
+    left.legend(fontsize=8)
+    _suptitle(figure, "Quarter car with emulated stiffness k added to k_s (thesis Figs 5.10, "
+              f"5.11); Table 5.1 plant; dotted: k = −140 and −300 kN/m", 130)
+    figure.tight_layout()
+    report.save(figure, "quarter_car_modal", "Natural frequencies and sprung-mode damping "
+                "ratio against the emulated stiffness (thesis Figs 5.10, 5.11)")
+    at_zero = (float(np.interp(0.0, stiffness, low)), float(np.interp(0.0, stiffness, high)))
+    report.add("Eqs 5.21 and 5.22 of the thesis label the roots the other way round: the `+` root "
+               f"is the unsprung-mass mode ({at_zero[1]:.2f} Hz at k = 0), the `−` root the "
+               f"sprung-mass mode ({at_zero[0]:.2f} Hz); the figure uses the eigenvalues.", "")
+
+
 def quarter_car_section(report: Report) -> None:
     passive = native.simulate_quarter_car("passive")
     config = passive.config
@@ -274,6 +318,7 @@ def quarter_car_section(report: Report) -> None:
         figure.tight_layout()
         report.save(figure, f"quarter_car_{preset}",
                     f"Quarter car, {description} against passive (thesis Figs {figures})")
+    _modal_figure(report, plant)
     report.add("### SPEC §4 table", "")
     report.table(["law", "preset", "max abs(x_s) (mm)", "max abs(ẍ_s) (m/s²)",
                   "ours: disp / acc reduction (%)", "thesis (%)", "thesis figs"], rows)

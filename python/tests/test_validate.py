@@ -11,7 +11,7 @@ import pytest
 FIGURES = [
     "damper_current", "damper_amplitude", "damper_frequency", "damper_equal_vm",
     "quarter_car_active-skyhook", "quarter_car_active-nsv", "quarter_car_active-nsv-300",
-    "quarter_car_clipped-nsv", "quarter_car_nsf", "vehicle_ratios", "vehicle_spectra",
+    "quarter_car_clipped-nsv", "quarter_car_nsf", "quarter_car_modal", "vehicle_ratios", "vehicle_spectra",
     "comfort_vs_speed",
 ]
 

@@ -246,6 +246,43 @@ def test_quarter_car_ideal_reductions_match_spec(law: str, thesis: tuple) -> Non
     assert acceleration == pytest.approx(thesis[1], abs=5.0)
 
 
+def steady_amplitude(stiffness: float, damping: "np.ndarray") -> float:
+    """|x_s| (m) of the linear quarter car (SPEC §4) in steady state under x_t = 10 mm sin(2π 2 t):
+    `q = (K − ω²M + iωC)⁻¹ [0, k_p + iω c_p] A` with the suspension stiffness `stiffness` (N/m)
+    and the damping matrix `damping` (N·s/m) of the suspension force law."""
+    plant = mrtrain.simulate_quarter_car(duration_s=0.01).config["plant"]
+    m_s, m_u = plant["sprung_mass"], plant["unsprung_mass"]
+    k_p, c_p = plant["primary_stiffness"], plant["primary_damping"]
+    omega, amplitude = 2 * np.pi * 2.0, 0.01
+    mass = np.diag([m_s, m_u])
+    k = np.array([[stiffness, -stiffness], [-stiffness, stiffness + k_p]])
+    c = damping + np.array([[0.0, 0.0], [0.0, c_p]])
+    q = np.linalg.solve(k - omega**2 * mass + 1j * omega * c, np.array([0, k_p + 1j * omega * c_p]))
+    return float(abs(q[0]) * amplitude)
+
+
+@pytest.mark.parametrize(
+    "law, stiffness, damping",
+    [
+        # passive viscous c_s (f = c_s (ẋ_s − ẋ_u)), skyhook (f = c_sh ẋ_s), ideal NSV
+        # (f = k (x_s − x_u) + c (ẋ_s − ẋ_u)) with the thesis's gains
+        ("passive", 5e5, [[10e3, -10e3], [-10e3, 10e3]]),
+        ("active-skyhook", 5e5, [[50e3, 0.0], [-50e3, 0.0]]),
+        ("active-nsv", 5e5 - 140e3, [[18e3, -18e3], [-18e3, 18e3]]),
+        ("active-nsv-300", 5e5 - 300e3, [[18e3, -18e3], [-18e3, 18e3]]),
+    ],
+)
+def test_quarter_car_steady_state_equals_the_linear_frequency_response(
+    law: str, stiffness: float, damping: list
+) -> None:
+    # 40 s lets the lightly damped passive transient (ζ ≈ 0.09) die out; the maxima over the last
+    # 2 s at 1 ms then equal the analytic amplitude to RK4 and sampling accuracy.
+    result = mrtrain.simulate_quarter_car(law, duration_s=40.0)
+    amplitude = steady_amplitude(stiffness, np.array(damping))
+    assert result.max_displacement == pytest.approx(amplitude, rel=1e-3)
+    assert result.max_acceleration == pytest.approx((2 * np.pi * 2.0) ** 2 * amplitude, rel=1e-3)
+
+
 def test_quarter_car_nsv_140_represents_skyhook() -> None:
     # SPEC §4: NSV −140 kN/m, 18 kN·s/m "fully represents skyhook".
     nsv, skyhook = reduction("active-nsv"), reduction("active-skyhook")
