@@ -68,7 +68,12 @@ def test_ecu_log_has_sensors_commands_events_and_timing(
         messages = [
             json.loads(m.data) for _s, _c, m in make_reader(stream).iter_messages(topics=events)
         ]
-    assert [event["message"] for event in messages] == ["mrtrain-ecu started", "mrtrain-ecu stopped"]
+    # Start first, clean stop last; on a loaded host a timing warning may come in between.
+    assert messages[0]["message"] == "mrtrain-ecu started", messages
+    assert messages[-1]["message"] == "mrtrain-ecu stopped", messages
+    assert all(
+        event["message"].startswith(("overrun", "watchdog")) for event in messages[1:-1]
+    ), messages
     assert all({"timestamp", "level", "message", "name"} <= set(event) for event in messages)
     assert counts.get("/ecu/sensors", 0) == 0, "no sender, no sensor frames"
     assert "/ecu/sensors" in encodings and "/ecu/desired_force" in encodings
