@@ -126,3 +126,16 @@ fn bad_configurations_name_the_field() {
         assert!(!matches!(error, SimulationError::External(_)));
     }
 }
+
+/// An unstable configuration (negative stiffness far beyond the air springs') is reported as
+/// divergence with its time, not returned as NaN results.
+#[test]
+fn unstable_configuration_reports_divergence() {
+    let law = LawConfig::Nsv(controller::NsvGains { stiffness: -5.0e6, damping: 0.0 });
+    let config =
+        SimulationConfig { suspension: Suspension::Active { law }, ..short("passive", 20.0) };
+    match simulate(&config) {
+        Err(SimulationError::Diverged { time_s }) => assert!(time_s > 0.0 && time_s < 20.0),
+        other => panic!("expected divergence, got {:?}", other.map(|r| r.summary)),
+    }
+}

@@ -205,6 +205,12 @@ pub enum SimulationError {
     NotAForceLaw,
     /// The track could not be configured, generated or read.
     Track(TrackError),
+    /// The plant state became non-finite (an unstable configuration, e.g. a negative stiffness
+    /// larger than the suspension's); the time it happened, s.
+    Diverged {
+        /// Simulated time of the first non-finite state, s.
+        time_s: f64,
+    },
     /// The external controller (hardware in the loop) failed.
     External(String),
 }
@@ -224,6 +230,11 @@ impl core::fmt::Display for SimulationError {
                  groundhook, nsv, nsf), not a current law"
             ),
             Self::Track(e) => write!(f, "track: {e}"),
+            Self::Diverged { time_s } => write!(
+                f,
+                "the vehicle state became non-finite at t = {time_s} s: the configuration is \
+                 unstable (check negative stiffnesses and gains)"
+            ),
             Self::External(e) => write!(f, "external controller: {e}"),
         }
     }

@@ -167,6 +167,9 @@ pub fn simulate_quarter_car(
             }),
             Suspension::Mr { .. } => plant.step_held(t, &mut state, dt, track, force),
         };
+        if !(state.sprung_displacement + state.unsprung_displacement).is_finite() {
+            return Err(SimulationError::Diverged { time_s: t + dt });
+        }
         body_acceleration = outputs.sprung_acceleration;
         if mr {
             let relative_acceleration = outputs.sprung_acceleration - outputs.unsprung_acceleration;
@@ -181,7 +184,7 @@ pub fn simulate_quarter_car(
                 velocity_amplitude: vm,
             };
             force = damper_step(&config.damper, &mut damper, input, dt)
-                .map_err(|e| SimulationError::External(format!("damper model: {e}")))?
+                .map_err(|_| SimulationError::Diverged { time_s: t + dt })?
                 .force;
         } else {
             desired = outputs.force;

@@ -238,6 +238,9 @@ fn run<C: DamperController>(
             }),
             None => plant.step_held(t, &mut state, dt, rails, damper_force),
         };
+        if !state.0.iter().sum::<f64>().is_finite() {
+            return Err(SimulationError::Diverged { time_s: t + dt });
+        }
         // The accelerometer sample the next control tick sees (one plant step of latency).
         body_acceleration = outputs.body_acceleration_at_secondary;
 
@@ -259,7 +262,7 @@ fn run<C: DamperController>(
                     velocity_amplitude: vm,
                 };
                 let output = damper_step(&config.damper, &mut dampers[d], input, dt)
-                    .map_err(|e| SimulationError::External(format!("damper model: {e}")))?;
+                    .map_err(|_| SimulationError::Diverged { time_s: t + dt })?;
                 damper_force[d] = output.force;
             }
         }
