@@ -173,16 +173,6 @@ fn bdf2_history<T: Real>(state: &DamperState<T>, dt: T) -> (T, T) {
     (a * y - b * y_previous, (one + ratio) / denominator)
 }
 
-/// `tanh z` as `sign(z) (1 − 2 / (e^{2|z|} + 1))`: one `exp` instead of the library `tanh`
-/// (about twice as fast on hosts and on soft-`libm` targets); absolute error ≤ a few ε, which is
-/// what the force `fc tanh(α ẏ)` needs.
-#[inline(always)]
-fn fast_tanh<T: Real>(z: T) -> T {
-    let one = T::one();
-    let e = (z.abs() + z.abs()).exp();
-    (one - (one + one) / (e + one)).copysign(z)
-}
-
 /// Root of `g(v) = a v + F tanh(s v) − r` for `a, F, s > 0` (strictly increasing `g`), found by
 /// Newton's method inside the bracket `[min(0, r/a), max(0, r/a)]`.
 ///
@@ -191,17 +181,24 @@ fn fast_tanh<T: Real>(z: T) -> T {
 /// `r / (a + F s)` (pre-yield). Newton converges quadratically, so the iteration stops once a
 /// step is below `√ε` relative (the next error would be ~ε) or the residual is at rounding level;
 /// any step that would leave the bracket is replaced by bisection, which guarantees convergence.
+///
+/// Each iteration costs one `exp` and one division: with `e = exp(−2 s |v|) ∈ (0, 1]`,
+/// `tanh(s v) = sign(v) (1 − e)/(1 + e)` and `sech²(s v) = 4e/(1 + e)²`, so the Newton step
+/// `g/g'` is `N (1 + e) / (a (1 + e)² + 4 F s e)` with `N = (a v − r)(1 + e) + sign(v) F (1 − e)`
+/// `= (1 + e) g` — no overflow for any `v`, and no separate `tanh`.
 #[inline]
 fn solve_internal_velocity<T: Real>(a: T, yield_force: T, slope: T, r: T) -> T {
     let zero = T::zero();
     if r == zero {
         return zero;
     }
-    let linear_root = r / a;
+    let one = T::one();
+    let inverse_a = one / a;
+    let linear_root = r * inverse_a;
     let (mut low, mut high) = if r > zero { (zero, linear_root) } else { (linear_root, zero) };
     let half: T = real(0.5);
     let start = if r.abs() > yield_force {
-        (r - yield_force.copysign(r)) / a
+        (r - yield_force.copysign(r)) * inverse_a
     } else {
         r / (a + yield_force * slope)
     };
@@ -209,19 +206,22 @@ fn solve_internal_velocity<T: Real>(a: T, yield_force: T, slope: T, r: T) -> T {
     let epsilon = T::epsilon();
     let step_tolerance = epsilon.sqrt();
     let residual_tolerance = real::<T>(4.0) * epsilon * (r.abs() + yield_force);
+    let four_fs = real::<T>(4.0) * yield_force * slope;
     for _ in 0..80 {
-        let t = fast_tanh(slope * v);
-        let g = a * v + yield_force * t - r;
-        if g.abs() <= residual_tolerance {
+        let e = (-(slope * v.abs() + slope * v.abs())).exp();
+        let one_plus_e = one + e;
+        // (1 + e) · g(v); g itself has the sign of this.
+        let scaled_residual = (a * v - r) * one_plus_e + (yield_force * (one - e)).copysign(v);
+        if scaled_residual.abs() <= residual_tolerance * one_plus_e {
             return v;
         }
-        if g > zero {
+        if scaled_residual > zero {
             high = v;
         } else {
             low = v;
         }
-        let derivative = a + yield_force * slope * (T::one() - t * t);
-        let mut next = v - g / derivative;
+        let mut next =
+            v - scaled_residual * one_plus_e / (a * one_plus_e * one_plus_e + four_fs * e);
         if !(next > low && next < high) {
             next = half * (low + high);
         }
