@@ -71,12 +71,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// Reads every waiting command; records the round trip of each first answer to a frame.
 fn drain(socket: &UdpSocket, rx: &mut [u8; 512], sent_at: &[Instant], round_trip: &mut Vec<u64>) {
     while let Ok(n) = socket.recv(rx) {
-        if let Ok(c) = CommandFrame::decode(&rx[..n]) {
-            if !c.status.contains(LinkStatus::NO_NEW_FRAME) {
-                if let Some(t) = sent_at.get(c.echo_sequence as usize) {
-                    round_trip.push(t.elapsed().as_nanos() as u64);
-                }
-            }
+        if let Ok(c) = CommandFrame::decode(&rx[..n])
+            && !c.status.contains(LinkStatus::NO_NEW_FRAME)
+            && let Some(t) = sent_at.get(c.echo_sequence as usize)
+        {
+            round_trip.push(t.elapsed().as_nanos() as u64);
         }
     }
 }

@@ -262,12 +262,11 @@ fn toml_value(value: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
         return Ok(toml::Value::Array(items));
     }
     // NumPy scalars and arrays: their Python equivalents.
-    if value.cast::<PyUntypedArray>().is_ok() || value.hasattr("item")? {
-        if let Ok(plain) = value.call_method0("tolist") {
-            if !plain.is(value) {
-                return toml_value(&plain, path);
-            }
-        }
+    if (value.cast::<PyUntypedArray>().is_ok() || value.hasattr("item")?)
+        && let Ok(plain) = value.call_method0("tolist")
+        && !plain.is(value)
+    {
+        return toml_value(&plain, path);
     }
     Err(PyTypeError::new_err(format!(
         "`{path}` must be a number, bool, str, dict or list, got {}",

@@ -56,28 +56,29 @@ fn suspension_from(
         let label = format!("mr-{}", controller.getattr("law")?.extract::<String>()?);
         return Ok((Suspension::Mr { controller: config }, label));
     }
-    if let Ok(preset) = value.extract::<String>() {
-        if !preset.contains('=') && !preset.contains('\n') {
-            let found = match presets {
-                Presets::Vehicle => Suspension::preset(&preset),
-                Presets::QuarterCar => Suspension::quarter_car_preset(&preset),
-            };
-            return found.map(|s| (s, preset.clone())).ok_or_else(|| {
-                let mut names: Vec<&str> = Suspension::PRESETS.to_vec();
-                if let Presets::QuarterCar = presets {
-                    for extra in Suspension::QUARTER_CAR_PRESETS {
-                        if !names.contains(&extra) {
-                            names.push(extra);
-                        }
+    if let Ok(preset) = value.extract::<String>()
+        && !preset.contains('=')
+        && !preset.contains('\n')
+    {
+        let found = match presets {
+            Presets::Vehicle => Suspension::preset(&preset),
+            Presets::QuarterCar => Suspension::quarter_car_preset(&preset),
+        };
+        return found.map(|s| (s, preset.clone())).ok_or_else(|| {
+            let mut names: Vec<&str> = Suspension::PRESETS.to_vec();
+            if let Presets::QuarterCar = presets {
+                for extra in Suspension::QUARTER_CAR_PRESETS {
+                    if !names.contains(&extra) {
+                        names.push(extra);
                     }
                 }
-                PyValueError::new_err(format!(
-                    "`{name}` = {preset:?} is no preset; expected one of {} or a dict like \
+            }
+            PyValueError::new_err(format!(
+                "`{name}` = {preset:?} is no preset; expected one of {} or a dict like \
                      {{\"kind\": \"mr\", \"controller\": {{...}}}}",
-                    names.join(", ")
-                ))
-            });
-        }
+                names.join(", ")
+            ))
+        });
     }
     let suspension: Suspension =
         crate::convert::parse_toml(&crate::convert::toml_text(value, name)?, name)?;

@@ -30,7 +30,7 @@ pub fn amplitude_spectrum(x: &[f64], fs: f64) -> (Vec<f64>, Vec<f64>) {
     let frequencies = (0..bins).map(|k| k as f64 * fs / n as f64).collect();
     let amplitudes = (0..bins)
         .map(|k| {
-            let scale = if k == 0 || (n % 2 == 0 && k == n / 2) { 1.0 } else { 2.0 };
+            let scale = if k == 0 || (n.is_multiple_of(2) && k == n / 2) { 1.0 } else { 2.0 };
             buffer[k].norm() * scale / n as f64
         })
         .collect();

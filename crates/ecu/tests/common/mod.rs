@@ -123,10 +123,10 @@ impl EcuProcess {
         let mut out = Vec::new();
         let mut buf = [0u8; 512];
         while Instant::now() < end && out.len() < max {
-            if let Ok(n) = self.peer.recv(&mut buf) {
-                if let Ok(c) = CommandFrame::decode(&buf[..n]) {
-                    out.push(c);
-                }
+            if let Ok(n) = self.peer.recv(&mut buf)
+                && let Ok(c) = CommandFrame::decode(&buf[..n])
+            {
+                out.push(c);
             }
         }
         out
@@ -138,16 +138,15 @@ impl EcuProcess {
         let mut out = Vec::new();
         let mut buf = [0u8; 512];
         while Instant::now() < end {
-            if let Ok(n) = self.peer.recv(&mut buf) {
-                if n == COMMAND_FRAME_LEN {
-                    if let Ok(c) = CommandFrame::decode(&buf[..n]) {
-                        out.push(c);
-                        if c.echo_sequence == sequence
-                            && !c.status.contains(ecu::protocol::LinkStatus::NO_NEW_FRAME)
-                        {
-                            return out;
-                        }
-                    }
+            if let Ok(n) = self.peer.recv(&mut buf)
+                && n == COMMAND_FRAME_LEN
+                && let Ok(c) = CommandFrame::decode(&buf[..n])
+            {
+                out.push(c);
+                if c.echo_sequence == sequence
+                    && !c.status.contains(ecu::protocol::LinkStatus::NO_NEW_FRAME)
+                {
+                    return out;
                 }
             }
         }

@@ -143,20 +143,20 @@ pub fn simulate_quarter_car(
     for n in 0..steps {
         let t = n as f64 * dt;
         let before = state;
-        if let Some(controller) = controller.as_mut() {
-            if n % steps_per_tick == 0 {
-                let mut frame = Frame::<f64, 1>::new(dt * steps_per_tick as f64);
-                frame.dampers[0] = DamperSignals {
-                    displacement: Some(state.relative_displacement()),
-                    force: Some(force),
-                    body_velocity: Some(state.sprung_velocity),
-                    body_acceleration: Some(body_acceleration),
-                    bogie_velocity: Some(state.unsprung_velocity),
-                };
-                let [command] = controller.tick(&frame);
-                current = command.current;
-                desired = command.desired_force;
-            }
+        if let Some(controller) = controller.as_mut()
+            && n % steps_per_tick == 0
+        {
+            let mut frame = Frame::<f64, 1>::new(dt * steps_per_tick as f64);
+            frame.dampers[0] = DamperSignals {
+                displacement: Some(state.relative_displacement()),
+                force: Some(force),
+                body_velocity: Some(state.sprung_velocity),
+                body_acceleration: Some(body_acceleration),
+                bogie_velocity: Some(state.unsprung_velocity),
+            };
+            let [command] = controller.tick(&frame);
+            current = command.current;
+            desired = command.desired_force;
         }
         let outputs = match &config.suspension {
             Suspension::Hydraulic {} => {

@@ -194,36 +194,36 @@ fn run<C: DamperController>(
     for n in 0..steps {
         let t = n as f64 * dt;
         let kinematics = plant.secondary_kinematics(&state);
-        if let Actuation::Mr(controller) = &mut actuation {
-            if n % steps_per_tick == 0 {
-                let noise_cfg = noise.config;
-                let mut frame = Frame::new(tick_dt);
-                for (d, signals) in frame.dampers.iter_mut().enumerate() {
-                    let i = truck_of(d);
-                    *signals = DamperSignals {
-                        displacement: Some(
-                            kinematics.displacement[i] + noise.gaussian(noise_cfg.displacement_m),
-                        ),
-                        force: Some(damper_force[d] + noise.gaussian(noise_cfg.force_n)),
-                        body_velocity: Some(
-                            kinematics.body_velocity[i] + noise.gaussian(noise_cfg.velocity_m_s),
-                        ),
-                        body_acceleration: Some(
-                            body_acceleration[i] + noise.gaussian(noise_cfg.acceleration_m_s2),
-                        ),
-                        bogie_velocity: Some(
-                            kinematics.body_velocity[i] - kinematics.velocity[i]
-                                + noise.gaussian(noise_cfg.velocity_m_s),
-                        ),
-                    };
-                }
-                let commands = controller.tick(&frame)?;
-                ticks += 1;
-                for (d, command) in commands.iter().enumerate() {
-                    current[d] = command.current;
-                    desired_force[d] = command.desired_force;
-                    clipped_ticks[d] += usize::from(command.clipped);
-                }
+        if let Actuation::Mr(controller) = &mut actuation
+            && n % steps_per_tick == 0
+        {
+            let noise_cfg = noise.config;
+            let mut frame = Frame::new(tick_dt);
+            for (d, signals) in frame.dampers.iter_mut().enumerate() {
+                let i = truck_of(d);
+                *signals = DamperSignals {
+                    displacement: Some(
+                        kinematics.displacement[i] + noise.gaussian(noise_cfg.displacement_m),
+                    ),
+                    force: Some(damper_force[d] + noise.gaussian(noise_cfg.force_n)),
+                    body_velocity: Some(
+                        kinematics.body_velocity[i] + noise.gaussian(noise_cfg.velocity_m_s),
+                    ),
+                    body_acceleration: Some(
+                        body_acceleration[i] + noise.gaussian(noise_cfg.acceleration_m_s2),
+                    ),
+                    bogie_velocity: Some(
+                        kinematics.body_velocity[i] - kinematics.velocity[i]
+                            + noise.gaussian(noise_cfg.velocity_m_s),
+                    ),
+                };
+            }
+            let commands = controller.tick(&frame)?;
+            ticks += 1;
+            for (d, command) in commands.iter().enumerate() {
+                current[d] = command.current;
+                desired_force[d] = command.desired_force;
+                clipped_ticks[d] += usize::from(command.clipped);
             }
         }
 
