@@ -4,9 +4,12 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod comfort;
+mod compare;
 mod damper;
 mod hil;
-mod vehicle_runs;
+mod quarter_car;
+mod run_options;
+mod simulate;
 
 /// Semi-active MR-damper suspensions for high-speed trains (after the CRH3 thesis).
 #[derive(Parser, Debug)]
@@ -26,11 +29,11 @@ enum Command {
     Comfort(comfort::ComfortArgs),
     /// The main job: passive vs MR suspensions on the CRH3 15-DOF vehicle (thesis Tables
     /// 5.5/5.6), in parallel; writes CSV, MCAP and a summary to `mrtrain-out/`.
-    Compare(vehicle_runs::CompareArgs),
+    Compare(compare::CompareArgs),
     /// One 15-DOF run from a TOML config and/or flags.
-    Simulate(vehicle_runs::SimulateArgs),
+    Simulate(simulate::SimulateArgs),
     /// The quarter car of thesis §5.2 under a 10 mm, 2 Hz track: a law against passive.
-    QuarterCar(vehicle_runs::QuarterCarArgs),
+    QuarterCar(quarter_car::QuarterCarArgs),
 }
 
 /// A user-facing failure: printed as `error: …`, exit code 2 (bad input) or 1 (failed run).
@@ -64,9 +67,9 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Damper(command) => damper::run(command),
-        Command::Compare(args) => vehicle_runs::compare(args),
-        Command::Simulate(args) => vehicle_runs::simulate_command(args),
-        Command::QuarterCar(args) => vehicle_runs::quarter_car(args),
+        Command::Compare(args) => compare::compare(args),
+        Command::Simulate(args) => simulate::simulate_command(args),
+        Command::QuarterCar(args) => quarter_car::quarter_car(args),
         Command::Comfort(args) => comfort::run(args),
     };
     match result {

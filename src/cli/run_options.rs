@@ -1,0 +1,109 @@
+//! What `compare` and `simulate` share: the run options (TOML config plus flags) and the
+//! presets they name.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use vehicle::simulation::{SimulationConfig, Suspension};
+use vehicle::track::{TrackConfig, TrackSpectrum};
+
+use super::CliError;
+
+/// Options shared by `compare` and `simulate`.
+#[derive(Args, Debug, Clone)]
+pub struct RunOptions {
+    /// TOML run configuration (see `examples/`); flags below override it.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Running speed, km/h (converted to m/s).
+    #[arg(long, allow_negative_numbers = true)]
+    speed: Option<f64>,
+    /// Simulated time, s.
+    #[arg(long, allow_negative_numbers = true)]
+    duration: Option<f64>,
+    /// Seed of the random track.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Track spectrum of the random track: german-low, german-high or chinese.
+    #[arg(long)]
+    spectrum: Option<String>,
+    /// Print JSON (the summary) instead of the table.
+    #[arg(long)]
+    pub(super) json: bool,
+}
+
+impl RunOptions {
+    /// The run configuration: defaults, then the TOML file, then the flags.
+    pub(super) fn config(&self) -> Result<SimulationConfig, CliError> {
+        let mut config = match &self.config {
+            Some(path) => read_toml(path)?,
+            None => SimulationConfig::default(),
+        };
+        if let Some(speed) = self.speed {
+            if !(speed.is_finite() && speed > 0.0) {
+                return Err(CliError::input(format!("--speed {speed}: must be > 0 km/h")));
+            }
+            config.speed_m_s = speed / 3.6;
+        }
+        if let Some(duration) = self.duration {
+            config.duration_s = duration;
+        }
+        if self.seed.is_some() || self.spectrum.is_some() {
+            let TrackConfig::Random(random) = &mut config.track else {
+                return Err(CliError::input(
+                    "--seed/--spectrum apply to a random track; the config's track is not random",
+                ));
+            };
+            if let Some(seed) = self.seed {
+                random.seed = seed;
+            }
+            if let Some(name) = &self.spectrum {
+                random.spectrum = spectrum(name)?;
+            }
+        }
+        config.validate().map_err(|e| CliError::input(e.to_string()))?;
+        Ok(config)
+    }
+}
+
+pub(super) fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::input(format!("cannot read config {}: {e}", path.display())))?;
+    toml::from_str(&text).map_err(|e| {
+        CliError::input(format!(
+            "config {}: {}",
+            path.display(),
+            e.to_string().trim().replace('\n', " ")
+        ))
+    })
+}
+
+pub(super) fn preset(name: &str) -> Result<Suspension, CliError> {
+    Suspension::preset(name).ok_or_else(|| {
+        CliError::input(format!(
+            "unknown suspension `{name}`; expected one of: {}",
+            Suspension::PRESETS.join(", ")
+        ))
+    })
+}
+
+pub(super) fn spectrum(name: &str) -> Result<TrackSpectrum, CliError> {
+    match name {
+        "german-low" => Ok(TrackSpectrum::GermanLow),
+        "german-high" => Ok(TrackSpectrum::GermanHigh),
+        "chinese" => Ok(TrackSpectrum::Chinese),
+        other => Err(CliError::input(format!(
+            "--spectrum {other}: expected german-low, german-high or chinese"
+        ))),
+    }
+}
+
+pub(super) fn describe_track(config: &SimulationConfig) -> String {
+    match &config.track {
+        TrackConfig::Random(r) => format!(
+            "{:?} random track (seed {}, wavelengths {}–{} m)",
+            r.spectrum, r.seed, r.min_wavelength_m, r.max_wavelength_m
+        ),
+        other => format!("{other:?}"),
+    }
+}

@@ -1,0 +1,98 @@
+//! `mrtrain simulate`: one 15-DOF run from a TOML config and/or flags, in process or with the
+//! currents from an ECU (`--hil`).
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+use vehicle::simulation::{
+    Suspension, simulate, simulate_with_controller, track_for, write_csv, write_mcap,
+};
+
+use super::CliError;
+use super::run_options::{RunOptions, describe_track, preset};
+
+/// `mrtrain simulate`.
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    options: RunOptions,
+    /// Suspension preset (overrides the config's `[suspension]`).
+    #[arg(long)]
+    suspension: Option<String>,
+    /// Write the time series as CSV to this file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write the time series as MCAP to this file.
+    #[arg(long)]
+    mcap: Option<PathBuf>,
+    /// Hardware in the loop: take the MR dampers' currents from a running
+    /// `mrtrain-ecu --lock-step` at udp://HOST:PORT (one exchange per control tick).
+    #[arg(long)]
+    hil: Option<String>,
+}
+
+pub fn simulate_command(args: SimulateArgs) -> Result<(), CliError> {
+    let mut config = args.options.config()?;
+    let name = args.suspension.clone().unwrap_or_else(|| "configured".into());
+    if let Some(name) = &args.suspension {
+        config.suspension = preset(name)?;
+    }
+    eprintln!(
+        "mrtrain simulate: {name} at {:.0} km/h for {} s, {}",
+        config.speed_m_s * 3.6,
+        config.duration_s,
+        describe_track(&config)
+    );
+    let started = Instant::now();
+    let result = match &args.hil {
+        None => simulate(&config).map_err(|e| CliError::input(e.to_string()))?,
+        Some(url) => {
+            if !matches!(config.suspension, Suspension::Mr { .. }) {
+                return Err(CliError::input(
+                    "--hil needs an MR suspension (the ECU commands MR dampers)",
+                ));
+            }
+            let track = track_for(&config).map_err(|e| CliError::input(e.to_string()))?;
+            let mut ecu = super::hil::HilController::connect(url, config.control_period_s)?;
+            simulate_with_controller(&config, &track, &mut ecu)
+                .map_err(|e| CliError::run(e.to_string()))?
+        }
+    };
+    eprintln!("done in {:.3} s", started.elapsed().as_secs_f64());
+    if let Some(path) = &args.csv {
+        write_csv(&result.record, path)
+            .map_err(|e| CliError::run(format!("writing {}: {e}", path.display())))?;
+    }
+    if let Some(path) = &args.mcap {
+        write_mcap(&result.record, &name, path)
+            .map_err(|e| CliError::run(format!("writing {}: {e}", path.display())))?;
+    }
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    if args.options.json {
+        let json =
+            serde_json::json!({ "suspension": name, "config": config, "summary": result.summary });
+        return writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&json).map_err(|e| CliError::run(e.to_string()))?
+        )
+        .map_err(CliError::output);
+    }
+    let s = &result.summary;
+    writeln!(out, "car body RMS: lateral {:.4} m/s², yaw {:.4} rad/s², roll {:.2e} rad/s²; max lateral {:.4} m/s²",
+        s.body_lateral_rms, s.body_yaw_rms, s.body_roll_rms, s.body_lateral_max).map_err(CliError::output)?;
+    writeln!(
+        out,
+        "truck RMS: lateral {:.4} / {:.4} m/s², yaw {:.4} / {:.4} rad/s²",
+        s.truck_lateral_rms[0], s.truck_lateral_rms[1], s.truck_yaw_rms[0], s.truck_yaw_rms[1]
+    )
+    .map_err(CliError::output)?;
+    if let Some(c) = &s.floor_comfort {
+        writeln!(out, "floor comfort N_y (6·aYP95): leading {:.3}, trailing {:.3} over {} windows; Sperling Wz {:.3} / {:.3}",
+            c[0].n_y, c[1].n_y, c[0].windows, c[0].sperling_wz, c[1].sperling_wz).map_err(CliError::output)?;
+    }
+    Ok(())
+}
