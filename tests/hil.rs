@@ -83,7 +83,11 @@ fn hil_run_is_bit_identical_to_the_in_process_closed_loop() {
         .map(|l| l.split(',').nth(current).unwrap().to_string())
         .collect::<std::collections::BTreeSet<_>>();
     assert!(varied.len() > 100, "the controller did command varying currents");
-    assert!(hil == local, "HIL and in-process runs differ");
+    assert!(
+        hil == local,
+        "HIL and in-process runs differ (is {} built from the same sources? `cargo build -p ecu`)",
+        ecu_binary().display()
+    );
     eprintln!("5 s HIL run (5000 lock-step exchanges) in {hil_time:?}");
     drop(ecu);
     std::fs::remove_dir_all(dir).ok();
