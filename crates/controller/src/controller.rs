@@ -89,6 +89,11 @@ impl<T: Real, const N: usize> Controller<T, N> {
     }
 
     /// One control tick: the commands for all dampers from this tick's measurements.
+    ///
+    /// A damper's command is a pure function of its memory and its signals, so a damper whose
+    /// memory and signals equal the previous damper's gets that damper's command without being
+    /// computed again. In the 15-DOF vehicle the two dampers of a truck see the same relative
+    /// motion, and without sensor noise they are computed once.
     pub fn tick(&mut self, frame: &Frame<T, N>) -> [DamperCommand<T>; N] {
         let dt = frame.dt;
         let fail_safe = &self.config.fail_safe;
@@ -103,11 +108,22 @@ impl<T: Real, const N: usize> Controller<T, N> {
             coefficients: &self.coefficients,
             dt,
         };
-        let mut index = 0;
-        self.dampers.each_mut().map(|memory| {
-            let signals = &frame.dampers[index];
-            index += 1;
-            if step_ok { context.damper(memory, signals) } else { context.bad_step(memory) }
+        let dampers = &mut self.dampers;
+        let same_as_previous: [bool; N] = core::array::from_fn(|d| {
+            d > 0 && frame.dampers[d] == frame.dampers[d - 1] && dampers[d] == dampers[d - 1]
+        });
+        let mut previous: Option<DamperCommand<T>> = None;
+        core::array::from_fn(|d| {
+            let command = match previous {
+                Some(command) if same_as_previous[d] => {
+                    dampers[d] = dampers[d - 1];
+                    command
+                }
+                _ if step_ok => context.damper(&mut dampers[d], &frame.dampers[d]),
+                _ => context.bad_step(&mut dampers[d]),
+            };
+            previous = Some(command);
+            command
         })
     }
 }

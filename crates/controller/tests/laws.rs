@@ -238,3 +238,33 @@ proptest! {
         }
     }
 }
+
+/// Dampers with identical memory and signals share one computation in `tick`; the commands must
+/// be exactly those of independent single-damper controllers, before and after the signals of
+/// the pair part ways.
+#[test]
+fn shared_computation_of_identical_dampers_is_exact() {
+    use controller::{Controller, ControllerConfig, Frame};
+    let config = ControllerConfig::<f64>::default();
+    let mut four = Controller::<f64, 4>::new(config).unwrap();
+    let mut singles: Vec<Controller<f64, 1>> =
+        (0..4).map(|_| Controller::<f64, 1>::new(config).unwrap()).collect();
+    for k in 0..2000 {
+        let t = k as f64 * 1e-3;
+        let mut frame = Frame::<f64, 4>::new(1e-3);
+        for (d, signals) in frame.dampers.iter_mut().enumerate() {
+            // Pairs (0, 1) and (2, 3) agree until t = 1 s, then damper 1 and 3 drift away.
+            let offset = if t > 1.0 && d % 2 == 1 { 1e-4 * (t - 1.0) } else { 0.0 };
+            let truck = (d / 2) as f64;
+            signals.displacement = Some(0.004 * (18.85 * t + truck).sin() + offset);
+            signals.force = Some(800.0 * (18.85 * t + truck).cos());
+        }
+        let commands = four.tick(&frame);
+        for (d, single) in singles.iter_mut().enumerate() {
+            let mut one = Frame::<f64, 1>::new(1e-3);
+            one.dampers[0] = frame.dampers[d];
+            let [alone] = single.tick(&one);
+            assert_eq!(commands[d], alone, "damper {d} at tick {k}");
+        }
+    }
+}

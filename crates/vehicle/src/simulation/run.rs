@@ -245,8 +245,11 @@ fn run<C: DamperController>(
         body_acceleration = outputs.body_acceleration_at_secondary;
 
         if mr {
-            // Advance each MR damper over [t, t + dt] with the held current.
+            // Advance each MR damper over [t, t + dt] with the held current. The two dampers of
+            // a truck see the same motion: when their states and currents agree too, the right
+            // one's step is the left one's (the model is deterministic), so it is copied.
             let end = plant.secondary_kinematics(&state);
+            let mut previous: Option<(DamperState<f64>, DamperInput<f64>, f64)> = None;
             for d in 0..4 {
                 let i = truck_of(d);
                 let relative_acceleration =
@@ -261,9 +264,21 @@ fn run<C: DamperController>(
                     current: current[d],
                     velocity_amplitude: vm,
                 };
-                let output = damper_step(&config.damper, &mut dampers[d], input, dt)
-                    .map_err(|_| SimulationError::Diverged { time_s: t + dt })?;
-                damper_force[d] = output.force;
+                let before = dampers[d];
+                damper_force[d] = match previous {
+                    Some((state_before, previous_input, force))
+                        if d % 2 == 1 && state_before == before && previous_input == input =>
+                    {
+                        dampers[d] = dampers[d - 1];
+                        force
+                    }
+                    _ => {
+                        damper_step(&config.damper, &mut dampers[d], input, dt)
+                            .map_err(|_| SimulationError::Diverged { time_s: t + dt })?
+                            .force
+                    }
+                };
+                previous = Some((before, input, damper_force[d]));
             }
         }
 
