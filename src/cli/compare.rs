@@ -9,7 +9,7 @@ use clap::Args;
 use serde::Serialize;
 use vehicle::signal::amplitude_spectrum;
 use vehicle::simulation::{
-    SimulationConfig, SimulationResult, Summary, simulate, write_csv, write_mcap,
+    SimulationConfig, SimulationResult, Summary, run_batch, simulate, write_csv, write_mcap,
 };
 use vehicle::track::TrackConfig;
 
@@ -241,37 +241,22 @@ fn compare_seeds(args: &CompareArgs, base: &SimulationConfig) -> Result<(), CliE
 fn run_parallel(
     configs: &[(String, SimulationConfig)],
 ) -> Result<Vec<(String, SimulationResult, f64)>, CliError> {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(configs.len());
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut slots: Vec<Option<Result<(SimulationResult, f64), String>>> =
-        (0..configs.len()).map(|_| None).collect();
-    let slots_lock = std::sync::Mutex::new(&mut slots);
-    std::thread::scope(|scope| {
-        for _ in 0..threads {
-            scope.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some((name, config)) = configs.get(i) else { break };
-                    let started = Instant::now();
-                    let outcome = simulate(config)
-                        .map(|r| (r, started.elapsed().as_secs_f64()))
-                        .map_err(|e| format!("{name}: {e}"));
-                    if let Ok((_, wall)) = &outcome {
-                        eprintln!("  {name:<16} done in {wall:.3} s");
-                    }
-                    if let Ok(mut slots) = slots_lock.lock() {
-                        slots[i] = Some(outcome);
-                    }
-                }
-            });
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let outcomes = run_batch(configs.len(), threads, |i| {
+        let (name, config) = &configs[i];
+        let started = Instant::now();
+        let outcome = simulate(config).map(|r| (r, started.elapsed().as_secs_f64()));
+        if let Ok((_, wall)) = &outcome {
+            eprintln!("  {name:<16} done in {wall:.3} s");
         }
+        outcome
     });
     configs
         .iter()
-        .zip(slots)
-        .map(|((name, _), slot)| match slot {
+        .zip(outcomes)
+        .map(|((name, _), outcome)| match outcome {
             Some(Ok((result, wall))) => Ok((name.clone(), result, wall)),
-            Some(Err(e)) => Err(CliError::input(e)),
+            Some(Err(e)) => Err(CliError::input(format!("{name}: {e}"))),
             None => Err(CliError::run(format!("{name}: the run did not finish"))),
         })
         .collect()

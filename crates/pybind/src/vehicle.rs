@@ -651,47 +651,18 @@ pub fn compare<'py>(
 /// One batch run's summary and wall time (s), or why it failed.
 type BatchOutcome = Result<(Summary, f64), SimulationError>;
 
-/// Runs every entry of `runs` on `threads` scoped threads (a shared work counter), returning the
-/// summaries (and each run's wall time, s) in the order of `runs`.
+/// Runs every entry of `runs` on `threads` threads ([`vehicle::simulation::run_batch`]),
+/// returning the summaries (and each run's wall time, s) in the order of `runs`.
 fn run_batch(runs: &[(Run, String, Option<u64>)], threads: usize) -> Vec<BatchOutcome> {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    let next = AtomicUsize::new(0);
-    let mut done: Vec<(usize, BatchOutcome)> = std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads.max(1))
-            .map(|_| {
-                scope.spawn(|| {
-                    let mut mine = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, Ordering::Relaxed);
-                        let Some((run, _, _)) = runs.get(i) else { break };
-                        let started = Instant::now();
-                        let outcome =
-                            run.simulate().map(|r| (r.summary, started.elapsed().as_secs_f64()));
-                        mine.push((i, outcome));
-                    }
-                    mine
-                })
-            })
-            .collect();
-        workers
-            .into_iter()
-            .flat_map(|w| {
-                w.join().unwrap_or_else(|_| {
-                    vec![(
-                        usize::MAX,
-                        Err(SimulationError::External("a batch thread panicked".into())),
-                    )]
-                })
-            })
-            .collect()
-    });
-    done.sort_by_key(|(i, _)| *i);
-    if done.len() != runs.len() || done.iter().any(|(i, _)| *i == usize::MAX) {
-        return (0..runs.len())
-            .map(|_| Err(SimulationError::External("a batch thread panicked".into())))
-            .collect();
-    }
-    done.into_iter().map(|(_, outcome)| outcome).collect()
+    vehicle::simulation::run_batch(runs.len(), threads, |i| {
+        let started = Instant::now();
+        runs[i].0.simulate().map(|r| (r.summary, started.elapsed().as_secs_f64()))
+    })
+    .into_iter()
+    .map(|outcome| {
+        outcome.unwrap_or_else(|| Err(SimulationError::External("a batch thread panicked".into())))
+    })
+    .collect()
 }
 
 /// A quarter-car run (thesis §5.2): time series as float64 arrays and steady-state maxima.

@@ -8,6 +8,7 @@
 //! plant step (explicit coupling, first order in `dt`; the convergence test bounds its error).
 //! Sensors are sampled from the plant at the control instants, with optional seeded noise.
 
+mod batch;
 mod config;
 mod controller_port;
 mod output;
@@ -16,6 +17,7 @@ mod record;
 mod run;
 mod summary;
 
+pub use batch::run_batch;
 pub use config::{SensorNoise, SimulationConfig, SimulationError, Suspension};
 pub use controller_port::{DamperController, DamperCurrent};
 pub use output::{write_csv, write_mcap};
