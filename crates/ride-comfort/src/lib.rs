@@ -26,6 +26,8 @@
 mod error;
 pub mod filter;
 pub mod sperling;
+#[cfg(test)]
+mod test_signals;
 mod time;
 pub mod uic;
 pub mod weighting;

@@ -155,11 +155,7 @@ pub fn sperling(a: &[f64], fs: f64, direction: Direction) -> Result<Sperling, Co
 mod tests {
     use super::*;
 
-    fn sine(amp: f64, f: f64, fs: f64, seconds: f64) -> Vec<f64> {
-        (0..(seconds * fs).round() as usize)
-            .map(|i| amp * (TAU * f * i as f64 / fs).sin())
-            .collect()
-    }
+    use crate::test_signals::sine;
 
     #[test]
     fn weighting_values() {

@@ -237,11 +237,7 @@ mod tests {
     use super::*;
     use std::f64::consts::TAU;
 
-    fn sine(amp: f64, f: f64, fs: f64, seconds: f64) -> Vec<f64> {
-        (0..(seconds * fs).round() as usize)
-            .map(|i| amp * (TAU * f * i as f64 / fs).sin())
-            .collect()
-    }
+    use crate::test_signals::sine;
 
     #[test]
     fn percentile_by_linear_interpolation() {
