@@ -37,13 +37,14 @@ mod tests {
     }
 
     #[test]
-    fn passive_off_force_is_the_zero_current_force() {
+    fn passive_off_force_is_the_forward_law_at_zero_current() {
+        // The inverse's u0 against the forward model's force law c ẏ + fc tanh(α ẏ) + f0 at 0 A,
+        // on both branches and across velocity amplitudes.
         let p = VepParams::<f64>::default();
-        let ydot = 0.07;
-        let alpha = p.slope / (1.0 + p.slope_decay * 0.1);
-        let expected = p.damping_passive * ydot
-            + p.yield_force_passive * (alpha * ydot).tanh()
-            + p.force_offset;
-        assert!((passive_off_force(&p, ydot, 0.1) - expected).abs() < 1e-9);
+        for &(ydot, vm) in &[(0.07, 0.1), (-0.2, 0.5), (1e-4, 0.0), (0.0, 0.2)] {
+            let forward = crate::Coefficients::at(&p, 0.0, vm).force(&p, ydot);
+            assert!((passive_off_force(&p, ydot, vm) - forward).abs() < 1e-9, "{ydot} {vm}");
+        }
+        assert_eq!(passive_off_force(&p, 0.0, 0.3), p.force_offset, "at rest only f0 remains");
     }
 }
