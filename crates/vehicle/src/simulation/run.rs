@@ -174,7 +174,9 @@ fn run<C: DamperController>(
         dof::BODY_LATERAL,
         -offset_force / config.vehicle.secondary_lateral_stiffness,
     );
-    let initial = plant.secondary_kinematics(&state);
+    // The secondary kinematics at the start of each step (the end of the previous one).
+    let mut kinematics = plant.secondary_kinematics(&state);
+    let initial = kinematics;
     let mut dampers: [DamperState<f64>; 4] =
         core::array::from_fn(|d| DamperState::at_rest(initial.displacement[truck_of(d)]));
     let mut damper_force = [offset_force; 4];
@@ -193,7 +195,6 @@ fn run<C: DamperController>(
 
     for n in 0..steps {
         let t = n as f64 * dt;
-        let kinematics = plant.secondary_kinematics(&state);
         if let Actuation::Mr(controller) = &mut actuation
             && n % steps_per_tick == 0
         {
@@ -243,12 +244,12 @@ fn run<C: DamperController>(
         }
         // The accelerometer sample the next control tick sees (one plant step of latency).
         body_acceleration = outputs.body_acceleration_at_secondary;
+        let end = plant.secondary_kinematics(&state);
 
         if mr {
             // Advance each MR damper over [t, t + dt] with the held current. The two dampers of
             // a truck see the same motion: when their states and currents agree too, the right
             // one's step is the left one's (the model is deterministic), so it is copied.
-            let end = plant.secondary_kinematics(&state);
             let mut previous: Option<(DamperState<f64>, DamperInput<f64>, f64)> = None;
             for d in 0..4 {
                 let i = truck_of(d);
@@ -303,6 +304,7 @@ fn run<C: DamperController>(
             ]);
         }
         record.push(&row);
+        kinematics = end;
     }
 
     let clipped_fraction = if ticks > 0 {
