@@ -71,6 +71,7 @@ impl<T: Real> StateEstimator<T> {
         let estimate = self.internal_filter.update(coefficients, internal_displacement);
         self.model = DamperState {
             internal_displacement,
+            internal_velocity: estimate.rate,
             previous_internal_displacement: if self.model_valid {
                 self.model.internal_displacement
             } else {

@@ -25,13 +25,14 @@
 
 use crate::{Coefficients, Real, VepParams, real};
 
-/// Per-damper state of the forward model: the internal variable and its BDF2 history (`Copy`,
-/// 24 B in f64). The internal velocity of a step is in its [`DamperOutput`].
+/// Per-damper state of the forward model: the internal variable and its history (`Copy`, 40 B in f64).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DamperState<T> {
     /// Internal (evolutionary) displacement `y`, m.
     pub internal_displacement: T,
+    /// Internal velocity `ẏ` at the end of the last step, m/s.
+    pub internal_velocity: T,
     /// `y` one step earlier, m (BDF2 history).
     pub previous_internal_displacement: T,
     /// Length of the last step, s; 0 until the first step (then backward Euler is used).
@@ -44,6 +45,7 @@ impl<T: Real> DamperState<T> {
     pub fn at_rest(internal_displacement: T) -> Self {
         Self {
             internal_displacement,
+            internal_velocity: T::zero(),
             previous_internal_displacement: internal_displacement,
             previous_step: T::zero(),
         }
@@ -137,6 +139,7 @@ pub fn step<T: Real>(
 
     state.previous_internal_displacement = state.internal_displacement;
     state.internal_displacement = history + beta * dt * internal_velocity;
+    state.internal_velocity = internal_velocity;
     state.previous_step = dt;
 
     Ok(DamperOutput {

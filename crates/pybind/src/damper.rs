@@ -162,8 +162,6 @@ fn step_error(error: StepError) -> PyErr {
 pub struct Damper {
     params: VepParams<f64>,
     state: DamperState<f64>,
-    /// `ẏ` at the end of the last step, m/s.
-    internal_velocity: f64,
 }
 
 #[pymethods]
@@ -175,7 +173,6 @@ impl Damper {
         Ok(Self {
             params: params_or_default(params),
             state: DamperState::at_rest(initial_displacement),
-            internal_velocity: 0.0,
         })
     }
 
@@ -196,7 +193,6 @@ impl Damper {
         let input = DamperInput { displacement, current, velocity_amplitude };
         let output =
             mr_model::step(&self.params, &mut self.state, input, dt).map_err(step_error)?;
-        self.internal_velocity = output.internal_velocity;
         Ok(output.force)
     }
 
@@ -214,7 +210,7 @@ impl Damper {
     /// Internal velocity `ẏ` at the end of the last step, m/s.
     #[getter]
     fn internal_velocity(&self) -> f64 {
-        self.internal_velocity
+        self.state.internal_velocity
     }
 
     /// The parameter set this damper runs on.
