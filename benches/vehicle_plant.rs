@@ -2,12 +2,14 @@
 //! as in the closed loop), a full 30 s run at 1 ms (30 000 steps) with zero damper forces, and one
 //! quarter-car step.
 //!
-//! The rails are a constant per-wheelset array so that the figure is the plant's own cost (a
-//! track generator adds its interpolation, four calls per step).
+//! The rails are constant so that the figure is the plant's own cost (a track adds its
+//! interpolation, two look-ups per step: the middle and the end of the step).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use vehicle::lateral::{LateralParams, LateralState, LateralVehicle, SecondaryLateralDampers, dof};
+use vehicle::lateral::{
+    LateralParams, LateralState, LateralVehicle, SecondaryLateralDampers, StageRails, dof,
+};
 use vehicle::quarter_car::{QuarterCar, QuarterCarParams, QuarterCarState};
 
 const DT: f64 = 1e-3;
@@ -23,13 +25,12 @@ fn disturbed() -> LateralState {
 fn lateral(c: &mut Criterion) {
     let plant =
         LateralVehicle::new(LateralParams::default(), SecondaryLateralDampers::External).unwrap();
-    let rails = [[1e-3, 8e-4], [9e-4, 7e-4], [-5e-4, -6e-4], [-4e-4, -2e-4]];
+    let rails = StageRails::constant([[1e-3, 8e-4], [9e-4, 7e-4], [-5e-4, -6e-4], [-4e-4, -2e-4]]);
     let mut state = disturbed();
     let mut t = 0.0;
     c.bench_function("lateral_step", |b| {
         b.iter(|| {
-            let out =
-                plant.step_held(t, &mut state, DT, |_| black_box(rails), black_box([100.0; 4]));
+            let out = plant.step_held(t, &mut state, DT, black_box(&rails), black_box([100.0; 4]));
             t += DT;
             black_box(out.accelerations[dof::BODY_LATERAL])
         })
@@ -40,7 +41,7 @@ fn lateral(c: &mut Criterion) {
             let mut sum = 0.0;
             for i in 0..30_000 {
                 let out =
-                    plant.step_held(i as f64 * DT, &mut state, DT, |_| black_box(rails), [0.0; 4]);
+                    plant.step_held(i as f64 * DT, &mut state, DT, black_box(&rails), [0.0; 4]);
                 sum += out.accelerations[dof::BODY_LATERAL];
             }
             black_box(sum)

@@ -61,6 +61,9 @@ pub struct Controller<T, const N: usize> {
     required: RequiredSignals,
     coefficients: DifferentiatorCoefficients<T>,
     dampers: [DamperMemory<T>; N],
+    /// `copied[d]`: damper `d`'s memory is a copy of damper `d − 1`'s (set when its command was
+    /// reused, or at power-up), so the two are known equal without comparing them field by field.
+    copied: [bool; N],
 }
 
 impl<T: Real, const N: usize> Controller<T, N> {
@@ -75,6 +78,7 @@ impl<T: Real, const N: usize> Controller<T, N> {
             ),
             config,
             dampers: [DamperMemory::power_up(); N],
+            copied: core::array::from_fn(|d| d > 0),
         })
     }
 
@@ -86,14 +90,16 @@ impl<T: Real, const N: usize> Controller<T, N> {
     /// Forgets all history (filters, observers, fault latches, current dynamics), as at power-up.
     pub fn reset(&mut self) {
         self.dampers = [DamperMemory::power_up(); N];
+        self.copied = core::array::from_fn(|d| d > 0);
     }
 
     /// One control tick: the commands for all dampers from this tick's measurements.
     ///
     /// A damper's command is a pure function of its memory and its signals, so a damper whose
-    /// memory and signals equal the previous damper's gets that damper's command without being
-    /// computed again. In the 15-DOF vehicle the two dampers of a truck see the same relative
-    /// motion, and without sensor noise they are computed once.
+    /// memory is a copy of the previous damper's and whose signals equal that damper's gets its
+    /// command without being computed again (and its memory is copied again). In the 15-DOF
+    /// vehicle the two dampers of a truck see the same relative motion, and without sensor noise
+    /// they are computed once.
     pub fn tick(&mut self, frame: &Frame<T, N>) -> [DamperCommand<T>; N] {
         let dt = frame.dt;
         let fail_safe = &self.config.fail_safe;
@@ -108,20 +114,19 @@ impl<T: Real, const N: usize> Controller<T, N> {
             coefficients: &self.coefficients,
             dt,
         };
-        let dampers = &mut self.dampers;
-        let same_as_previous: [bool; N] = core::array::from_fn(|d| {
-            d > 0 && frame.dampers[d] == frame.dampers[d - 1] && dampers[d] == dampers[d - 1]
-        });
+        let (dampers, copied) = (&mut self.dampers, &mut self.copied);
         let mut previous: Option<DamperCommand<T>> = None;
         core::array::from_fn(|d| {
+            let reuse = copied[d] && frame.dampers[d] == frame.dampers[d - 1];
             let command = match previous {
-                Some(command) if same_as_previous[d] => {
+                Some(command) if reuse => {
                     dampers[d] = dampers[d - 1];
                     command
                 }
                 _ if step_ok => context.damper(&mut dampers[d], &frame.dampers[d]),
                 _ => context.bad_step(&mut dampers[d]),
             };
+            copied[d] = d > 0 && reuse;
             previous = Some(command);
             command
         })

@@ -240,8 +240,8 @@ proptest! {
 }
 
 /// Dampers with identical memory and signals share one computation in `tick`; the commands must
-/// be exactly those of independent single-damper controllers, before and after the signals of
-/// the pair part ways.
+/// be exactly those of independent single-damper controllers, before the signals of the pair
+/// part ways, while they differ, and after they agree again (the memories then still differ).
 #[test]
 fn shared_computation_of_identical_dampers_is_exact() {
     use controller::{Controller, ControllerConfig, Frame};
@@ -253,8 +253,10 @@ fn shared_computation_of_identical_dampers_is_exact() {
         let t = k as f64 * 1e-3;
         let mut frame = Frame::<f64, 4>::new(1e-3);
         for (d, signals) in frame.dampers.iter_mut().enumerate() {
-            // Pairs (0, 1) and (2, 3) agree until t = 1 s, then damper 1 and 3 drift away.
-            let offset = if t > 1.0 && d % 2 == 1 { 1e-4 * (t - 1.0) } else { 0.0 };
+            // Pairs (0, 1) and (2, 3) agree until t = 1 s, then dampers 1 and 3 drift away until
+            // t = 1.5 s, when their signals agree with their partners' again.
+            let apart = t > 1.0 && t < 1.5 && d % 2 == 1;
+            let offset = if apart { 1e-4 * (t - 1.0) } else { 0.0 };
             let truck = (d / 2) as f64;
             signals.displacement = Some(0.004 * (18.85 * t + truck).sin() + offset);
             signals.force = Some(800.0 * (18.85 * t + truck).cos());

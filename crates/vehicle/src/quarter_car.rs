@@ -192,8 +192,8 @@ impl QuarterCar {
         };
         let f0 = force(t, state);
         let k1 = derivative(t, state, f0);
-        let x = rk4::step_from(t, &state.to_array(), dt, &k1, |tau, x| {
-            let s = QuarterCarState::from_array(x);
+        let x = rk4::step_from(&state.to_array(), dt, &k1, |stage, x| {
+            let (tau, s) = (stage.time(t, dt), QuarterCarState::from_array(x));
             derivative(tau, &s, force(tau, &s))
         });
         *state = QuarterCarState::from_array(&x);

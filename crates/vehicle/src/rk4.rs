@@ -14,7 +14,32 @@
 //! the step is as cheap as the four evaluations of `f` (which the compiler inlines for closures).
 //!
 //! [`step_from`] takes a precomputed `k1`, so that a plant can evaluate its first stage itself
-//! (collecting forces and outputs at the step start) without paying a fifth evaluation.
+//! (collecting forces and outputs at the step start) without paying a fifth evaluation. It hands
+//! `f` the [`Stage`] rather than a time, so that an input sampled once per distinct stage time
+//! (a track under the wheels, say) is looked up three times per step, not four.
+
+/// The three distinct times of an RK4 step of length `h` from `t`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// `t` (`k1`).
+    Start,
+    /// `t + h/2` (`k2` and `k3`).
+    Middle,
+    /// `t + h` (`k4`).
+    End,
+}
+
+impl Stage {
+    /// The stage's time in a step of `dt` (s) from `t` (s), s.
+    #[inline]
+    pub fn time(self, t: f64, dt: f64) -> f64 {
+        match self {
+            Self::Start => t,
+            Self::Middle => t + 0.5 * dt,
+            Self::End => t + dt,
+        }
+    }
+}
 
 /// Advances `x` by one RK4 step of length `dt` (s) from time `t` (s) for `ẋ = f(t, x)`.
 ///
@@ -27,24 +52,23 @@ pub fn step<const N: usize>(
     mut f: impl FnMut(f64, &[f64; N]) -> [f64; N],
 ) -> [f64; N] {
     let k1 = f(t, x);
-    step_from(t, x, dt, &k1, f)
+    step_from(x, dt, &k1, |stage, x| f(stage.time(t, dt), x))
 }
 
-/// As [`step`], with the first stage `k1 = f(t, x)` already evaluated by the caller.
+/// As [`step`], with the first stage `k1 = f(Start, x)` already evaluated by the caller.
 ///
-/// `f` is then called three times, at `t + dt/2` (twice) and `t + dt`.
+/// `f` is then called three times: at [`Stage::Middle`] (twice) and [`Stage::End`].
 #[inline]
 pub fn step_from<const N: usize>(
-    t: f64,
     x: &[f64; N],
     dt: f64,
     k1: &[f64; N],
-    mut f: impl FnMut(f64, &[f64; N]) -> [f64; N],
+    mut f: impl FnMut(Stage, &[f64; N]) -> [f64; N],
 ) -> [f64; N] {
     let half = 0.5 * dt;
-    let k2 = f(t + half, &axpy(x, half, k1));
-    let k3 = f(t + half, &axpy(x, half, &k2));
-    let k4 = f(t + dt, &axpy(x, dt, &k3));
+    let k2 = f(Stage::Middle, &axpy(x, half, k1));
+    let k3 = f(Stage::Middle, &axpy(x, half, &k2));
+    let k4 = f(Stage::End, &axpy(x, dt, &k3));
     let sixth = dt / 6.0;
     core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
 }

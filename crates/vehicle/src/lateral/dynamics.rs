@@ -3,8 +3,61 @@
 use serde::{Deserialize, Serialize};
 
 use super::{DOFS, LateralParams, LateralState, STATE_LEN, dof};
-use crate::rk4;
+use crate::rk4::{self, Stage};
 use crate::validate::ParamError;
+
+/// Lateral irregularities `[y_ejl, y_ejr]` (m) of the left and right rail under each wheelset j.
+pub type WheelsetRails = [[f64; 2]; 4];
+
+/// The rails under the wheelsets at the three distinct times of an RK4 step ([`Stage`]): each is
+/// looked up once per step, and a step's end is the next step's start.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageRails {
+    /// At the step start `t`.
+    pub start: WheelsetRails,
+    /// At `t + dt/2`.
+    pub middle: WheelsetRails,
+    /// At the step end `t + dt`.
+    pub end: WheelsetRails,
+}
+
+impl StageRails {
+    /// The same rails at every stage (a track offset at rest, or none).
+    pub fn constant(rails: WheelsetRails) -> Self {
+        Self { start: rails, middle: rails, end: rails }
+    }
+
+    /// `rails(τ)` sampled at the three times of a step of `dt` (s) from `t` (s).
+    pub fn sample(t: f64, dt: f64, rails: impl Fn(f64) -> WheelsetRails) -> Self {
+        Self::at_times(t, dt, rails(Stage::Start.time(t, dt)), rails)
+    }
+
+    /// The samples of the step after this one (from `t`, s, of length `dt`, s): this step's end
+    /// is its start, so only the middle and the end are looked up.
+    pub fn next(&self, t: f64, dt: f64, rails: impl Fn(f64) -> WheelsetRails) -> Self {
+        Self::at_times(t, dt, self.end, rails)
+    }
+
+    fn at_times(
+        t: f64,
+        dt: f64,
+        start: WheelsetRails,
+        rails: impl Fn(f64) -> WheelsetRails,
+    ) -> Self {
+        let middle = rails(Stage::Middle.time(t, dt));
+        Self { start, middle, end: rails(Stage::End.time(t, dt)) }
+    }
+
+    /// The rails at `stage`.
+    #[inline]
+    pub fn at(&self, stage: Stage) -> &WheelsetRails {
+        match stage {
+            Stage::Start => &self.start,
+            Stage::Middle => &self.middle,
+            Stage::End => &self.end,
+        }
+    }
+}
 
 /// Which lateral secondary dampers are fitted.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -253,10 +306,11 @@ impl LateralVehicle {
 
     /// One RK4 step of `dt` (s) from time `t` (s).
     ///
-    /// `rails(τ)` returns `[y_ejl, y_ejr]` (m) under each wheelset j at time `τ` (the caller
-    /// applies the delays `τ_j`); `damper_forces(τ, &state)` returns `[f_ll, f_lr, f_tl, f_tr]`
-    /// (N). Both are called at every RK4 stage (four times per step, twice at `t + dt/2`): use this
-    /// for ideal, continuous force laws, [`LateralVehicle::step_held`] for sampled controllers.
+    /// `rails` holds `[y_ejl, y_ejr]` (m) under each wheelset j at the step's start, middle and
+    /// end (the caller applies the delays `τ_j`); `damper_forces(τ, &state)` returns
+    /// `[f_ll, f_lr, f_tl, f_tr]` (N) and is called at every RK4 stage (four times per step,
+    /// twice at `t + dt/2`): use this for ideal, continuous force laws,
+    /// [`LateralVehicle::step_held`] for sampled controllers.
     ///
     /// Updates `state` to `x(t + dt)` and returns the outputs at the step start.
     #[inline]
@@ -265,14 +319,15 @@ impl LateralVehicle {
         t: f64,
         state: &mut LateralState,
         dt: f64,
-        rails: impl Fn(f64) -> [[f64; 2]; 4],
+        rails: &StageRails,
         damper_forces: impl Fn(f64, &LateralState) -> [f64; 4],
     ) -> LateralOutputs {
         let f0 = damper_forces(t, state);
-        let (k1, forces) = self.derivative(&state.0, &rails(t), &f0);
+        let (k1, forces) = self.derivative(&state.0, &rails.start, &f0);
         let secondary = self.secondary_kinematics(state);
-        state.0 = rk4::step_from(t, &state.0, dt, &k1, |tau, x| {
-            self.derivative(x, &rails(tau), &damper_forces(tau, &LateralState(*x))).0
+        state.0 = rk4::step_from(&state.0, dt, &k1, |stage, x| {
+            let forces = damper_forces(stage.time(t, dt), &LateralState(*x));
+            self.derivative(x, rails.at(stage), &forces).0
         });
         self.outputs(&k1, secondary, f0, forces)
     }
@@ -286,7 +341,7 @@ impl LateralVehicle {
         t: f64,
         state: &mut LateralState,
         dt: f64,
-        rails: impl Fn(f64) -> [[f64; 2]; 4],
+        rails: &StageRails,
         damper_forces: [f64; 4],
     ) -> LateralOutputs {
         self.step(t, state, dt, rails, |_, _| damper_forces)

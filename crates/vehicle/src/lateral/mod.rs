@@ -29,7 +29,8 @@ mod params;
 mod tests;
 
 pub use dynamics::{
-    LateralOutputs, LateralVehicle, SecondaryKinematics, SecondaryLateralDampers, SuspensionForces,
+    LateralOutputs, LateralVehicle, SecondaryKinematics, SecondaryLateralDampers, StageRails,
+    SuspensionForces, WheelsetRails,
 };
 pub use params::LateralParams;
 

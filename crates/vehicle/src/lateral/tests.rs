@@ -5,7 +5,8 @@
 use super::*;
 use core::f64::consts::PI;
 
-const NO_RAILS: fn(f64) -> [[f64; 2]; 4] = |_| [[0.0; 2]; 4];
+const NO_RAILS: StageRails =
+    StageRails { start: [[0.0; 2]; 4], middle: [[0.0; 2]; 4], end: [[0.0; 2]; 4] };
 
 fn vehicle(params: LateralParams) -> LateralVehicle {
     LateralVehicle::new(params, SecondaryLateralDampers::Hydraulic).unwrap()
@@ -263,7 +264,7 @@ fn free_energy_drift(dt: f64) -> f64 {
     let e0 = total_energy(&params, &s);
     let n = (30.0 / dt).round() as usize;
     for i in 0..n {
-        v.step_held(i as f64 * dt, &mut s, dt, NO_RAILS, [0.0; 4]);
+        v.step_held(i as f64 * dt, &mut s, dt, &NO_RAILS, [0.0; 4]);
     }
     (total_energy(&params, &s) - e0) / e0
 }
@@ -328,12 +329,12 @@ fn eigenfrequencies_of_the_undamped_vehicle() {
 fn constant_track_offset_moves_every_body_with_zero_suspension_force() {
     let v = vehicle(LateralParams::default());
     let offset = 0.005;
-    let rails = |_| [[offset; 2]; 4];
+    let rails = StageRails::constant([[offset; 2]; 4]);
     let mut s = LateralState::default();
     let dt = 1e-3;
     let mut out = LateralOutputs::default();
     for i in 0..60_000 {
-        out = v.step_held(i as f64 * dt, &mut s, dt, rails, [0.0; 4]);
+        out = v.step_held(i as f64 * dt, &mut s, dt, &rails, [0.0; 4]);
     }
     for i in 0..DOFS {
         let target = if dof::NAMES[i].starts_with('y') { offset } else { 0.0 };
@@ -361,7 +362,7 @@ fn damper_force_resists_positive_relative_velocity_like_the_hydraulic_damper() {
     let v =
         LateralVehicle::new(LateralParams::default(), SecondaryLateralDampers::External).unwrap();
     let mut s = LateralState::default();
-    let out = v.step_held(0.0, &mut s, 1e-3, NO_RAILS, [1000.0, 0.0, 0.0, 0.0]);
+    let out = v.step_held(0.0, &mut s, 1e-3, &NO_RAILS, [1000.0, 0.0, 0.0, 0.0]);
     let a = out.accelerations;
     assert!(a[dof::BODY_LATERAL] < 0.0 && a[dof::TRUCK_LATERAL[0]] > 0.0);
     let p = v.params();
@@ -380,8 +381,9 @@ fn damper_force_resists_positive_relative_velocity_like_the_hydraulic_damper() {
     let dt = 1e-3;
     for i in 0..5000 {
         let t = i as f64 * dt;
-        hydraulic.step_held(t, &mut a_state, dt, rails, [0.0; 4]);
-        v.step(t, &mut b_state, dt, rails, |_, s| {
+        let stage_rails = StageRails::sample(t, dt, rails);
+        hydraulic.step_held(t, &mut a_state, dt, &stage_rails, [0.0; 4]);
+        v.step(t, &mut b_state, dt, &stage_rails, |_, s| {
             let d = v.secondary_kinematics(s).velocity;
             [c_sy * d[0], c_sy * d[0], c_sy * d[1], c_sy * d[1]]
         });
@@ -434,7 +436,8 @@ fn rms_body_acceleration(dt: f64) -> (f64, f64) {
     let n = (30.0 / dt).round() as usize;
     let (mut lateral, mut yaw) = (0.0, 0.0);
     for i in 0..n {
-        let out = v.step_held(i as f64 * dt, &mut s, dt, rails, [0.0; 4]);
+        let t = i as f64 * dt;
+        let out = v.step_held(t, &mut s, dt, &StageRails::sample(t, dt, rails), [0.0; 4]);
         lateral += out.accelerations[dof::BODY_LATERAL].powi(2);
         yaw += out.accelerations[dof::BODY_YAW].powi(2);
     }

@@ -88,20 +88,58 @@ pub struct Record {
     data: Vec<Vec<f64>>,
 }
 
-impl Record {
-    /// An empty record with room for `samples` rows (no reallocation while filling).
+/// Rows a [`Recorder`] collects before moving them into the columns.
+const BLOCK: usize = 64;
+
+/// Builds a [`Record`] row by row without reallocating: rows are gathered column by column in a
+/// small block (`BLOCK` rows, 27 KB, cache-resident), and each full block is appended to the
+/// columns in one contiguous copy per column — instead of one checked push per value.
+pub(crate) struct Recorder {
+    data: Vec<Vec<f64>>,
+    /// The rows not yet in `data`: `block[column][row]`.
+    block: Box<[[f64; BLOCK]; WIDTH]>,
+    rows_in_block: usize,
+}
+
+impl Recorder {
+    /// An empty recorder with room for `samples` rows.
     pub(crate) fn with_capacity(samples: usize) -> Self {
-        Self { columns: columns(), data: (0..WIDTH).map(|_| Vec::with_capacity(samples)).collect() }
+        Self {
+            data: (0..WIDTH).map(|_| Vec::with_capacity(samples)).collect(),
+            block: Box::new([[0.0; BLOCK]; WIDTH]),
+            rows_in_block: 0,
+        }
     }
 
     /// Appends one row.
     #[inline]
     pub(crate) fn push(&mut self, row: &[f64; WIDTH]) {
-        for (column, &value) in self.data.iter_mut().zip(row) {
-            column.push(value);
+        let r = self.rows_in_block;
+        for (column, &value) in self.block.iter_mut().zip(row) {
+            column[r] = value;
+        }
+        self.rows_in_block += 1;
+        if self.rows_in_block == BLOCK {
+            self.flush();
         }
     }
 
+    fn flush(&mut self) {
+        let rows = self.rows_in_block;
+        for (column, block) in self.data.iter_mut().zip(self.block.iter()) {
+            column.extend_from_slice(&block[..rows]);
+        }
+        self.rows_in_block = 0;
+    }
+
+    /// The finished record.
+    pub(crate) fn finish(mut self) -> Record {
+        self.flush();
+        Record { columns: columns(), data: self.data }
+    }
+}
+
+impl Record {
     /// The column descriptions, in order.
     pub fn columns(&self) -> &[Column] {
         &self.columns

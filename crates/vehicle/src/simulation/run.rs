@@ -5,12 +5,13 @@ use mr_model::{DamperInput, DamperState, step as damper_step, velocity_amplitude
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::record::{WIDTH, offset};
+use super::record::{Recorder, WIDTH, offset};
 use super::{
     DamperController, Record, SensorNoise, SimulationConfig, SimulationError, Summary, Suspension,
 };
 use crate::lateral::{
-    DOFS, LateralState, LateralVehicle, SecondaryKinematics, SecondaryLateralDampers, dof,
+    DOFS, LateralState, LateralVehicle, SecondaryKinematics, SecondaryLateralDampers, StageRails,
+    dof,
 };
 use crate::track::{Track, WheelsetSpacing};
 
@@ -96,6 +97,7 @@ struct Noise {
 }
 
 impl Noise {
+    #[inline]
     fn gaussian(&mut self, deviation: f64) -> f64 {
         if deviation == 0.0 {
             return 0.0;
@@ -152,19 +154,7 @@ fn run<C: DamperController>(
             [r.left, r.right]
         })
     };
-    // RK4 asks for the rails at t, t + dt/2 (twice) and t + dt, and the next step again at its t:
-    // remembering the last two times halves the track lookups.
-    let memory = core::cell::Cell::new([(f64::NAN, [[0.0; 2]; 4]); 2]);
-    let rails = |t: f64| {
-        let mut slots = memory.get();
-        if let Some((_, value)) = slots.iter().find(|(time, _)| *time == t) {
-            return *value;
-        }
-        let value = rails_at(t);
-        slots = [slots[1], (t, value)];
-        memory.set(slots);
-        value
-    };
+    let mut rails = StageRails::sample(0.0, dt, rails_at);
 
     // Static equilibrium: the MR dampers' offset force f0 (all four act alike on the body)
     // deflects the air springs by Δ = −f0 / k_sy; the run starts there, dampers relaxed.
@@ -190,11 +180,14 @@ fn run<C: DamperController>(
         config: config.sensor_noise,
     };
     let tick_dt = dt * steps_per_tick as f64;
-    let mut record = Record::with_capacity(steps);
+    let mut recorder = Recorder::with_capacity(steps);
     let mut row = [0.0; WIDTH];
 
     for n in 0..steps {
         let t = n as f64 * dt;
+        if n > 0 {
+            rails = rails.next(t, dt, rails_at);
+        }
         if let Actuation::Mr(controller) = &mut actuation
             && n % steps_per_tick == 0
         {
@@ -231,13 +224,13 @@ fn run<C: DamperController>(
         row[offset::TIME] = t;
         row[offset::POSITION..offset::POSITION + DOFS].copy_from_slice(&state.0[..DOFS]);
         let outputs = match active_law {
-            Some(law) => plant.step(t, &mut state, dt, rails, |_, s| {
+            Some(law) => plant.step(t, &mut state, dt, &rails, |_, s| {
                 let k = plant.secondary_kinematics(s);
                 core::array::from_fn(|d| {
                     law.ideal_force(&law_inputs(&k, truck_of(d), 0.0)).unwrap_or(0.0)
                 })
             }),
-            None => plant.step_held(t, &mut state, dt, rails, damper_force),
+            None => plant.step_held(t, &mut state, dt, &rails, damper_force),
         };
         if !state.0.iter().sum::<f64>().is_finite() {
             return Err(SimulationError::Diverged { time_s: t + dt });
@@ -303,7 +296,7 @@ fn run<C: DamperController>(
                 if mr { desired_force[d] } else { force },
             ]);
         }
-        record.push(&row);
+        recorder.push(&row);
         kinematics = end;
     }
 
@@ -312,6 +305,7 @@ fn run<C: DamperController>(
     } else {
         0.0
     };
+    let record = recorder.finish();
     let summary = Summary::of(&record, dt, clipped_fraction);
     Ok(SimulationResult { config: config.clone(), record, summary })
 }
