@@ -97,7 +97,7 @@ const BLOCK: usize = 64;
 pub(crate) struct Recorder {
     data: Vec<Vec<f64>>,
     /// The rows not yet in `data`: `block[column][row]`.
-    block: Box<[[f64; BLOCK]; WIDTH]>,
+    block: [[f64; BLOCK]; WIDTH],
     rows_in_block: usize,
 }
 
@@ -106,7 +106,7 @@ impl Recorder {
     pub(crate) fn with_capacity(samples: usize) -> Self {
         Self {
             data: (0..WIDTH).map(|_| Vec::with_capacity(samples)).collect(),
-            block: Box::new([[0.0; BLOCK]; WIDTH]),
+            block: [[0.0; BLOCK]; WIDTH],
             rows_in_block: 0,
         }
     }
