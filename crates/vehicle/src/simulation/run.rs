@@ -97,7 +97,7 @@ struct Noise {
 }
 
 impl Noise {
-    #[inline]
+    #[inline(always)]
     fn gaussian(&mut self, deviation: f64) -> f64 {
         if deviation == 0.0 {
             return 0.0;
