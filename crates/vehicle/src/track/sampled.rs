@@ -125,10 +125,11 @@ impl SampledRails {
                     return RailLateral::default();
                 }
                 // x ≥ 0: truncation is the floor (and, unlike `floor`, no libm call on baseline
-                // x86-64); the clamp keeps a rounded-up x at the end on the last interval.
+                // x86-64); through i64, whose conversions are single instructions there, unlike
+                // usize's. The clamp keeps a rounded-up x at the end on the last interval.
                 let x = (distance_m - start_m) * per_spacing;
-                let index = (x as usize).min(last - 1);
-                (index, x - index as f64)
+                let index = (x as i64).min(last as i64 - 1);
+                (index as usize, x - index as f64)
             }
             Grid::Table(distance) => {
                 if distance_m < distance[0] || distance_m > distance[last] {
