@@ -29,23 +29,19 @@ impl StageRails {
 
     /// `rails(τ)` sampled at the three times of a step of `dt` (s) from `t` (s).
     pub fn sample(t: f64, dt: f64, rails: impl Fn(f64) -> WheelsetRails) -> Self {
-        Self::at_times(t, dt, rails(Stage::Start.time(t, dt)), rails)
+        let start = rails(Stage::Start.time(t, dt));
+        let mut samples = Self { start, middle: start, end: start };
+        samples.advance(t, dt, rails);
+        samples
     }
 
-    /// The samples of the step after this one (from `t`, s, of length `dt`, s): this step's end
-    /// is its start, so only the middle and the end are looked up.
-    pub fn next(&self, t: f64, dt: f64, rails: impl Fn(f64) -> WheelsetRails) -> Self {
-        Self::at_times(t, dt, self.end, rails)
-    }
-
-    fn at_times(
-        t: f64,
-        dt: f64,
-        start: WheelsetRails,
-        rails: impl Fn(f64) -> WheelsetRails,
-    ) -> Self {
-        let middle = rails(Stage::Middle.time(t, dt));
-        Self { start, middle, end: rails(Stage::End.time(t, dt)) }
+    /// Moves on to the next step (from `t`, s, of length `dt`, s): this step's end is its start,
+    /// so only the middle and the end are looked up.
+    #[inline]
+    pub fn advance(&mut self, t: f64, dt: f64, rails: impl Fn(f64) -> WheelsetRails) {
+        self.start = self.end;
+        self.middle = rails(Stage::Middle.time(t, dt));
+        self.end = rails(Stage::End.time(t, dt));
     }
 
     /// The rails at `stage`.

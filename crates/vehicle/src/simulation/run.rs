@@ -186,7 +186,7 @@ fn run<C: DamperController>(
     for n in 0..steps {
         let t = n as f64 * dt;
         if n > 0 {
-            rails = rails.next(t, dt, rails_at);
+            rails.advance(t, dt, rails_at);
         }
         if let Actuation::Mr(controller) = &mut actuation
             && n % steps_per_tick == 0
