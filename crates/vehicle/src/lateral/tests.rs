@@ -455,3 +455,16 @@ fn rms_body_acceleration_converges_in_the_step() {
     );
     assert!(rel.0.abs() < 0.01 && rel.1.abs() < 0.01, "{rel:?}");
 }
+
+/// The rails are sampled at the start, middle and end of a step, and moving on to the next step
+/// keeps the end as its start (looked up once) and samples the new middle and end.
+#[test]
+fn stage_rails_sample_the_three_stage_times() {
+    let clock = |t: f64| [[t, -t]; 4];
+    // Dyadic times and steps: every sum is exact.
+    let mut rails = StageRails::sample(1.0, 0.25, clock);
+    assert_eq!((rails.start[0][0], rails.middle[3][0], rails.end[2][1]), (1.0, 1.125, -1.25));
+    rails.advance(1.25, 0.25, clock);
+    assert_eq!((rails.start[1][0], rails.middle[0][1], rails.end[0][0]), (1.25, -1.375, 1.5));
+    assert_eq!(rails.at(crate::rk4::Stage::Middle), &rails.middle);
+}
