@@ -114,19 +114,21 @@ impl<T: Real, const N: usize> Controller<T, N> {
             coefficients: &self.coefficients,
             dt,
         };
-        let (dampers, copied) = (&mut self.dampers, &mut self.copied);
+        let copied = &self.copied;
+        let reuse: [bool; N] =
+            core::array::from_fn(|d| copied[d] && frame.dampers[d] == frame.dampers[d - 1]);
+        self.copied = reuse;
+        let dampers = &mut self.dampers;
         let mut previous: Option<DamperCommand<T>> = None;
         core::array::from_fn(|d| {
-            let reuse = copied[d] && frame.dampers[d] == frame.dampers[d - 1];
             let command = match previous {
-                Some(command) if reuse => {
+                Some(command) if reuse[d] => {
                     dampers[d] = dampers[d - 1];
                     command
                 }
                 _ if step_ok => context.damper(&mut dampers[d], &frame.dampers[d]),
                 _ => context.bad_step(&mut dampers[d]),
             };
-            copied[d] = d > 0 && reuse;
             previous = Some(command);
             command
         })
