@@ -149,10 +149,12 @@ fn run<C: DamperController>(
     let lead_start = spacing.vehicle_length_m();
     let speed = config.speed_m_s;
     let rails_at = |t: f64| {
-        spacing.distances_m(lead_start + speed * t).map(|s| {
+        let mut rails = [[0.0; 2]; 4];
+        for (rail, s) in rails.iter_mut().zip(spacing.distances_m(lead_start + speed * t)) {
             let r = track.lateral(s);
-            [r.left, r.right]
-        })
+            *rail = [r.left, r.right];
+        }
+        rails
     };
     let mut rails = StageRails::sample(0.0, dt, rails_at);
 
