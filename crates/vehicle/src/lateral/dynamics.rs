@@ -202,7 +202,7 @@ impl LateralVehicle {
     /// All forces (eqs 5.43–5.78) for a state, the rails' lateral irregularities
     /// `rails[j] = [y_ejl, y_ejr]` (m) under wheelset j and the damper forces
     /// `[f_ll, f_lr, f_tl, f_tr]` (N).
-    #[inline]
+    #[inline(always)]
     pub fn forces(
         &self,
         state: &LateralState,
@@ -244,7 +244,7 @@ impl LateralVehicle {
     }
 
     /// Accelerations of every DOF (eqs 5.28–5.42 with the §5 \[fix\] of 5.32/5.34) from the forces.
-    #[inline]
+    #[inline(always)]
     pub fn accelerations(&self, forces: &SuspensionForces) -> [f64; DOFS] {
         let p = &self.params;
         let (l, ds, dp, b, h) = (
