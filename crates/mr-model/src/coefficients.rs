@@ -37,7 +37,40 @@ impl<T: Real> Coefficients<T> {
     #[inline]
     pub fn force(&self, params: &VepParams<T>, internal_velocity: T) -> T {
         self.damping * internal_velocity
-            + self.yield_force * (self.slope * internal_velocity).tanh()
+            + self.yield_force * yield_shape(self.slope, internal_velocity)
             + params.force_offset
+    }
+}
+
+/// The yield shape `tanh(α ẏ)` of eq 4.11 for slope `α` (s/m) and internal velocity `ẏ` (m/s),
+/// from one `exp`: `sign(ẏ) (1 − e)/(1 + e)` with `e = exp(−2 α |ẏ|) ∈ (0, 1]`, the form the
+/// forward solver iterates on. It never overflows and is accurate to a few ε absolute, which is
+/// what a force needs; libm's `tanh` pays for relative accuracy near 0 with the slower `expm1`.
+#[inline]
+pub(crate) fn yield_shape<T: Real>(slope: T, internal_velocity: T) -> T {
+    let one = T::one();
+    let e = (-(slope * internal_velocity.abs() + slope * internal_velocity.abs())).exp();
+    ((one - e) / (one + e)).copysign(internal_velocity)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::yield_shape;
+
+    #[test]
+    fn yield_shape_is_tanh_to_a_few_epsilon_absolute() {
+        // Against libm's tanh over 24 decades of α ẏ and both signs, including overflow range.
+        for exponent in -120..=40 {
+            let z = 10f64.powf(exponent as f64 / 5.0);
+            for z in [z, -z] {
+                let error = (yield_shape(1.0, z) - z.tanh()).abs();
+                assert!(error <= 4.0 * f64::EPSILON, "tanh({z}): error {error:e}");
+            }
+        }
+        assert_eq!(yield_shape(940.0, 0.0), 0.0);
+        assert_eq!(yield_shape(940.0, 1e300), 1.0);
+        assert_eq!(yield_shape(940.0, -1e300), -1.0);
+        let error32 = (yield_shape(940.0f32, 1e-3) - (0.94f32).tanh()).abs();
+        assert!(error32 <= 4.0 * f32::EPSILON, "f32 error {error32:e}");
     }
 }

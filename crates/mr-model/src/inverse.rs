@@ -15,6 +15,7 @@
 //! sign of `ẏ`. The internal state comes from the self-sensing damper:
 //! `y = x − (f − f0)/k`, `ẏ = ẋ − ḟ/k` (the thesis omits `f0`).
 
+use crate::coefficients::yield_shape;
 use crate::{Coefficients, Real, VepParams, real};
 
 /// The coefficients `u2, u1, u0` of `f = u2 i² + u1 i + u0` at one `(ẏ, vm)`.
@@ -34,7 +35,7 @@ impl<T: Real> QuadraticInCurrent<T> {
     pub fn at(params: &VepParams<T>, internal_velocity: T, velocity_amplitude: T) -> Self {
         // At i = 0 the coefficients give c = c0, fc = d0 and the amplitude-dependent factors.
         let passive = Coefficients::at(params, T::zero(), velocity_amplitude.max(T::zero()));
-        let yield_shape = (passive.slope * internal_velocity).tanh();
+        let yield_shape = yield_shape(passive.slope, internal_velocity);
         let viscous = passive.amplitude_factor * internal_velocity;
         Self {
             quadratic: params.damping_current_quadratic * viscous,
