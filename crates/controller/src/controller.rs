@@ -60,10 +60,12 @@ pub struct Controller<T, const N: usize> {
     config: ControllerConfig<T>,
     required: RequiredSignals,
     coefficients: DifferentiatorCoefficients<T>,
+    /// Per-damper memory. A damper whose memory is `shared` is not kept up to date here: its
+    /// memory is that of the nearest damper before it that is not shared.
     dampers: [DamperMemory<T>; N],
-    /// `copied[d]`: damper `d`'s memory is a copy of damper `d − 1`'s (set when its command was
-    /// reused, or at power-up), so the two are known equal without comparing them field by field.
-    copied: [bool; N],
+    /// `shared[d]`: damper `d`'s memory equals damper `d − 1`'s (at power-up, and after a tick
+    /// that reused `d − 1`'s command for `d`), known without comparing them field by field.
+    shared: [bool; N],
 }
 
 impl<T: Real, const N: usize> Controller<T, N> {
@@ -78,7 +80,7 @@ impl<T: Real, const N: usize> Controller<T, N> {
             ),
             config,
             dampers: [DamperMemory::power_up(); N],
-            copied: core::array::from_fn(|d| d > 0),
+            shared: core::array::from_fn(|d| d > 0),
         })
     }
 
@@ -90,16 +92,16 @@ impl<T: Real, const N: usize> Controller<T, N> {
     /// Forgets all history (filters, observers, fault latches, current dynamics), as at power-up.
     pub fn reset(&mut self) {
         self.dampers = [DamperMemory::power_up(); N];
-        self.copied = core::array::from_fn(|d| d > 0);
+        self.shared = core::array::from_fn(|d| d > 0);
     }
 
     /// One control tick: the commands for all dampers from this tick's measurements.
     ///
     /// A damper's command is a pure function of its memory and its signals, so a damper whose
-    /// memory is a copy of the previous damper's and whose signals equal that damper's gets its
-    /// command without being computed again (and its memory is copied again). In the 15-DOF
-    /// vehicle the two dampers of a truck see the same relative motion, and without sensor noise
-    /// they are computed once.
+    /// memory equals the previous damper's and whose signals equal that damper's gets its
+    /// command without being computed again. In the 15-DOF vehicle the two dampers of a truck see
+    /// the same relative motion, and without sensor noise they are computed once; the shared
+    /// memory is not even copied until their signals part.
     pub fn tick(&mut self, frame: &Frame<T, N>) -> [DamperCommand<T>; N] {
         let dt = frame.dt;
         let fail_safe = &self.config.fail_safe;
@@ -114,18 +116,25 @@ impl<T: Real, const N: usize> Controller<T, N> {
             coefficients: &self.coefficients,
             dt,
         };
-        let copied = &self.copied;
+        let shared = self.shared;
         let reuse: [bool; N] =
-            core::array::from_fn(|d| copied[d] && frame.dampers[d] == frame.dampers[d - 1]);
-        self.copied = reuse;
+            core::array::from_fn(|d| shared[d] && frame.dampers[d] == frame.dampers[d - 1]);
+        // A shared memory whose signals part from its neighbour's is brought up to date first,
+        // from the unshared damper it shares with (untouched so far this tick).
         let dampers = &mut self.dampers;
+        let mut owner = 0;
+        for d in 0..N {
+            if !shared[d] {
+                owner = d;
+            } else if !reuse[d] {
+                dampers[d] = dampers[owner];
+            }
+        }
+        self.shared = reuse;
         let mut previous: Option<DamperCommand<T>> = None;
         core::array::from_fn(|d| {
             let command = match previous {
-                Some(command) if reuse[d] => {
-                    dampers[d] = dampers[d - 1];
-                    command
-                }
+                Some(command) if reuse[d] => command,
                 _ if step_ok => context.damper(&mut dampers[d], &frame.dampers[d]),
                 _ => context.bad_step(&mut dampers[d]),
             };

@@ -239,11 +239,10 @@ proptest! {
     }
 }
 
-/// Dampers with identical memory and signals share one computation in `tick`; the commands must
-/// be exactly those of independent single-damper controllers, before the signals of the pair
-/// part ways, while they differ, and after they agree again (the memories then still differ).
-#[test]
-fn shared_computation_of_identical_dampers_is_exact() {
+/// Runs a 4-damper controller and four independent single-damper controllers for 2 s on the
+/// signals `(displacement m, force N) = signals(d, t)` of damper `d` at time `t` (s) and asserts
+/// that every command is exactly the independent one.
+fn assert_shared_computation_is_exact(signals: impl Fn(usize, f64) -> (f64, f64)) {
     use controller::{Controller, ControllerConfig, Frame};
     let config = ControllerConfig::<f64>::default();
     let mut four = Controller::<f64, 4>::new(config).unwrap();
@@ -252,14 +251,10 @@ fn shared_computation_of_identical_dampers_is_exact() {
     for k in 0..2000 {
         let t = k as f64 * 1e-3;
         let mut frame = Frame::<f64, 4>::new(1e-3);
-        for (d, signals) in frame.dampers.iter_mut().enumerate() {
-            // Pairs (0, 1) and (2, 3) agree until t = 1 s, then dampers 1 and 3 drift away until
-            // t = 1.5 s, when their signals agree with their partners' again.
-            let apart = t > 1.0 && t < 1.5 && d % 2 == 1;
-            let offset = if apart { 1e-4 * (t - 1.0) } else { 0.0 };
-            let truck = (d / 2) as f64;
-            signals.displacement = Some(0.004 * (18.85 * t + truck).sin() + offset);
-            signals.force = Some(800.0 * (18.85 * t + truck).cos());
+        for (d, damper) in frame.dampers.iter_mut().enumerate() {
+            let (displacement, force) = signals(d, t);
+            damper.displacement = Some(displacement);
+            damper.force = Some(force);
         }
         let commands = four.tick(&frame);
         for (d, single) in singles.iter_mut().enumerate() {
@@ -269,4 +264,32 @@ fn shared_computation_of_identical_dampers_is_exact() {
             assert_eq!(commands[d], alone, "damper {d} at tick {k}");
         }
     }
+}
+
+/// Dampers with identical memory and signals share one computation in `tick`; the commands must
+/// be exactly those of independent single-damper controllers, before the signals of the pair
+/// part ways, while they differ, and after they agree again (the memories then still differ).
+#[test]
+fn shared_computation_of_identical_dampers_is_exact() {
+    // Pairs (0, 1) and (2, 3) agree until t = 1 s, then dampers 1 and 3 drift away until
+    // t = 1.5 s, when their signals agree with their partners' again.
+    assert_shared_computation_is_exact(|d, t| {
+        let apart = t > 1.0 && t < 1.5 && d % 2 == 1;
+        let offset = if apart { 1e-4 * (t - 1.0) } else { 0.0 };
+        let phase = 18.85 * t + (d / 2) as f64;
+        (0.004 * phase.sin() + offset, 800.0 * phase.cos())
+    });
+}
+
+/// Four dampers share one memory until t = 0.5 s; then damper 2 parts from damper 1 while
+/// damper 3 keeps following damper 2 (its memory is then damper 2's, not damper 1's), and at
+/// t = 1.2 s damper 1 parts from damper 0 too.
+#[test]
+fn shared_computation_survives_a_run_of_shared_dampers_splitting() {
+    assert_shared_computation_is_exact(|d, t| {
+        let x = 0.004 * (18.85 * t).sin();
+        let upper_pair = if t > 0.5 && d >= 2 { 2e-4 * (t - 0.5) } else { 0.0 };
+        let second = if t > 1.2 && d == 1 { -1e-4 * (t - 1.2) } else { 0.0 };
+        (x + upper_pair + second, 800.0 * (18.85 * t).cos())
+    });
 }
