@@ -7,7 +7,30 @@ pub fn rms(x: &[f64]) -> f64 {
     if x.is_empty() {
         return 0.0;
     }
-    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+    (sum_of(x, |v| v * v) / x.len() as f64).sqrt()
+}
+
+/// Arithmetic mean `Σ x / n`; 0 for an empty signal.
+pub fn mean(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    sum_of(x, |v| v) / x.len() as f64
+}
+
+/// `Σ term(x_i)` in four interleaved partial sums: four independent additions per step instead
+/// of one chain (the sum of a 30 s record is latency-bound otherwise), and a smaller rounding
+/// error than one running sum.
+fn sum_of(x: &[f64], term: impl Fn(f64) -> f64) -> f64 {
+    let mut partial = [0.0; 4];
+    let chunks = x.chunks_exact(4);
+    let tail: f64 = chunks.remainder().iter().map(|&v| term(v)).sum();
+    for chunk in chunks {
+        for (p, &v) in partial.iter_mut().zip(chunk) {
+            *p += term(v);
+        }
+    }
+    (partial[0] + partial[1]) + (partial[2] + partial[3]) + tail
 }
 
 /// Largest absolute value; 0 for an empty signal.
@@ -23,7 +46,7 @@ pub fn amplitude_spectrum(x: &[f64], fs: f64) -> (Vec<f64>, Vec<f64>) {
     if n == 0 {
         return (Vec::new(), Vec::new());
     }
-    let mean = x.iter().sum::<f64>() / n as f64;
+    let mean = mean(x);
     let mut buffer: Vec<Complex<f64>> = x.iter().map(|&v| Complex::new(v - mean, 0.0)).collect();
     FftPlanner::new().plan_fft_forward(n).process(&mut buffer);
     let bins = n / 2 + 1;
@@ -47,8 +70,14 @@ mod tests {
             .map(|n| 3.0 * (core::f64::consts::TAU * 5.0 * n as f64 / 1000.0).sin())
             .collect();
         assert!((rms(&x) - 3.0 / 2f64.sqrt()).abs() < 1e-12);
+        assert!(mean(&x).abs() < 1e-12);
         assert_eq!(max_abs(&[-4.0, 2.0]), 4.0);
         assert_eq!(rms(&[]), 0.0);
+        // every length modulo the four partial sums
+        for n in 1..9 {
+            let ones = vec![-2.0; n];
+            assert_eq!((rms(&ones), mean(&ones)), (2.0, -2.0), "n = {n}");
+        }
     }
 
     #[test]

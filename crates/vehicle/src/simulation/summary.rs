@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use super::Record;
 use crate::lateral::dof;
-use crate::signal::{max_abs, rms};
+use crate::signal::{max_abs, mean, rms};
 
 /// Ride comfort at one floor point (lateral): UIC 513 / EN 12299 lateral part and Sperling.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -72,8 +72,6 @@ impl Summary {
             Ok(c) => (Some([c[0].clone(), c[1].clone()]), None),
             Err(e) => (None, Some(e.to_string())),
         };
-        let mean =
-            |x: &[f64]| if x.is_empty() { 0.0 } else { x.iter().sum::<f64>() / x.len() as f64 };
         Self {
             body_lateral_rms: rms(record.acceleration(dof::BODY_LATERAL)),
             body_yaw_rms: rms(record.acceleration(dof::BODY_YAW)),
