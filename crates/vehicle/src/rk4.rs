@@ -70,13 +70,21 @@ pub fn step_from<const N: usize>(
     let k3 = f(Stage::Middle, &axpy(x, half, &k2));
     let k4 = f(Stage::End, &axpy(x, dt, &k3));
     let sixth = dt / 6.0;
-    core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
+    let mut next = *x;
+    for (i, value) in next.iter_mut().enumerate() {
+        *value += sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    }
+    next
 }
 
 /// `x + a · y`, element-wise.
 #[inline(always)]
 fn axpy<const N: usize>(x: &[f64; N], a: f64, y: &[f64; N]) -> [f64; N] {
-    core::array::from_fn(|i| x[i] + a * y[i])
+    let mut sum = *x;
+    for (value, y) in sum.iter_mut().zip(y) {
+        *value += a * y;
+    }
+    sum
 }
 
 #[cfg(test)]

@@ -282,7 +282,10 @@ impl LateralVehicle {
             g[dof::WHEELSET_LATERAL[j]] = -sum(f.primary_lateral[j]) + sum(f.wheel_rail[j]);
             g[dof::WHEELSET_YAW[j]] = -diff(f.primary_longitudinal[j]) * dp;
         }
-        core::array::from_fn(|i| g[i] * self.inverse_mass[i])
+        for (g, inverse_mass) in g.iter_mut().zip(&self.inverse_mass) {
+            *g *= inverse_mass;
+        }
+        g
     }
 
     /// `ẋ = [velocities, accelerations]` for the RK4 stages.
@@ -296,7 +299,10 @@ impl LateralVehicle {
         let state = LateralState(*x);
         let forces = self.forces(&state, rails, damper_forces);
         let a = self.accelerations(&forces);
-        let dx = core::array::from_fn(|i| if i < DOFS { x[DOFS + i] } else { a[i - DOFS] });
+        let mut dx = [0.0; STATE_LEN];
+        let (velocities, accelerations) = dx.split_at_mut(DOFS);
+        velocities.copy_from_slice(&x[DOFS..]);
+        accelerations.copy_from_slice(&a);
         (dx, forces)
     }
 
