@@ -131,16 +131,18 @@ impl<T: Real, const N: usize> Controller<T, N> {
             }
         }
         self.shared = reuse;
-        let mut previous: Option<DamperCommand<T>> = None;
-        core::array::from_fn(|d| {
-            let command = match previous {
-                Some(command) if reuse[d] => command,
-                _ if step_ok => context.damper(&mut dampers[d], &frame.dampers[d]),
-                _ => context.bad_step(&mut dampers[d]),
+        // Filled in damper order below (reuse[0] is false: the first damper is always computed).
+        let mut commands = [context.safe_command(DamperFaults::default(), None); N];
+        for d in 0..N {
+            commands[d] = if reuse[d] {
+                commands[d - 1]
+            } else if step_ok {
+                context.damper(&mut dampers[d], &frame.dampers[d])
+            } else {
+                context.bad_step(&mut dampers[d])
             };
-            previous = Some(command);
-            command
-        })
+        }
+        commands
     }
 }
 
@@ -172,10 +174,20 @@ impl<T: Real> TickContext<'_, T> {
         faults: DamperFaults,
         state: Option<TrackingState<T>>,
     ) -> DamperCommand<T> {
-        let nan = T::nan();
         let current = self.config.fail_safe.safe_current;
         memory.dynamics.force(current);
         memory.applied_current = current;
+        self.safe_command(faults, state)
+    }
+
+    /// The command of [`TickContext::safe`], without touching any memory.
+    fn safe_command(
+        &self,
+        faults: DamperFaults,
+        state: Option<TrackingState<T>>,
+    ) -> DamperCommand<T> {
+        let nan = T::nan();
+        let current = self.config.fail_safe.safe_current;
         let (achieved_force, estimate) = match state {
             Some(s) => (
                 QuadraticInCurrent::at(
