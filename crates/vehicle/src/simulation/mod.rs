@@ -11,6 +11,7 @@
 mod batch;
 mod config;
 mod controller_port;
+mod mr_dampers;
 mod output;
 mod quarter_car;
 mod record;

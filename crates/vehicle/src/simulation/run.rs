@@ -1,10 +1,11 @@
 //! The 15-DOF closed loop.
 
 use controller::{Controller, DamperSignals, Frame, LawConfig, LawInputs};
-use mr_model::{DamperInput, DamperState, step as damper_step, velocity_amplitude};
+use mr_model::{DamperInput, velocity_amplitude};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::mr_dampers::MrDampers;
 use super::record::{Recorder, WIDTH, offset};
 use super::{
     DamperController, Record, SensorNoise, SimulationConfig, SimulationError, Summary, Suspension,
@@ -169,8 +170,8 @@ fn run<C: DamperController>(
     // The secondary kinematics at the start of each step (the end of the previous one).
     let mut kinematics = plant.secondary_kinematics(&state);
     let initial = kinematics;
-    let mut dampers: [DamperState<f64>; 4] =
-        core::array::from_fn(|d| DamperState::at_rest(initial.displacement[truck_of(d)]));
+    let mut dampers =
+        MrDampers::at_rest(core::array::from_fn(|d| initial.displacement[truck_of(d)]));
     let mut damper_force = [offset_force; 4];
     let mut current = [0.0; 4];
     let mut desired_force = [0.0; 4];
@@ -242,40 +243,24 @@ fn run<C: DamperController>(
         let end = plant.secondary_kinematics(&state);
 
         if mr {
-            // Advance each MR damper over [t, t + dt] with the held current. The two dampers of
-            // a truck see the same motion: when their states and currents agree too, the right
-            // one's step is the left one's (the model is deterministic), so it is copied.
-            let mut previous: Option<(DamperState<f64>, DamperInput<f64>, f64)> = None;
-            for d in 0..4 {
+            // Advance the MR dampers over [t, t + dt] with the held currents.
+            let inputs: [DamperInput<f64>; 4] = core::array::from_fn(|d| {
                 let i = truck_of(d);
                 let relative_acceleration =
                     outputs.body_acceleration_at_secondary[i] - outputs.truck_acceleration[i];
-                let vm = velocity_amplitude(
-                    kinematics.displacement[i],
-                    kinematics.velocity[i],
-                    relative_acceleration,
-                );
-                let input = DamperInput {
+                DamperInput {
                     displacement: end.displacement[i],
                     current: current[d],
-                    velocity_amplitude: vm,
-                };
-                let before = dampers[d];
-                damper_force[d] = match previous {
-                    Some((state_before, previous_input, force))
-                        if d % 2 == 1 && state_before == before && previous_input == input =>
-                    {
-                        dampers[d] = dampers[d - 1];
-                        force
-                    }
-                    _ => {
-                        damper_step(&config.damper, &mut dampers[d], input, dt)
-                            .map_err(|_| SimulationError::Diverged { time_s: t + dt })?
-                            .force
-                    }
-                };
-                previous = Some((before, input, damper_force[d]));
-            }
+                    velocity_amplitude: velocity_amplitude(
+                        kinematics.displacement[i],
+                        kinematics.velocity[i],
+                        relative_acceleration,
+                    ),
+                }
+            });
+            damper_force = dampers
+                .step(&config.damper, &inputs, dt)
+                .map_err(|_| SimulationError::Diverged { time_s: t + dt })?;
         }
 
         row[offset::ACCELERATION..offset::ACCELERATION + DOFS]

@@ -1,0 +1,90 @@
+//! The four MR dampers in the 15-DOF plant: one mr-model state each, advanced once per plant step.
+
+use mr_model::{DamperInput, DamperState, StepError, VepParams, step};
+
+/// The plant's MR dampers (ll, lr, tl, tr).
+///
+/// The two dampers of a truck see the same relative motion in this model. The model is
+/// deterministic, so while a damper's state and input equal its neighbour's its step is the
+/// neighbour's: its force is copied and its state is not even stored (`shared`) until the inputs
+/// part. Results are bit-identical to stepping every damper.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct MrDampers {
+    /// The states; a `shared` damper's state is that of the nearest unshared damper before it.
+    states: [DamperState<f64>; 4],
+    /// `shared[d]`: damper `d`'s state equals damper `d − 1`'s.
+    shared: [bool; 4],
+}
+
+impl MrDampers {
+    /// Dampers at rest with internal displacements `y` (m) equal to their displacements, so that
+    /// each exerts its offset force `f0`.
+    pub(crate) fn at_rest(displacement: [f64; 4]) -> Self {
+        let states = displacement.map(DamperState::at_rest);
+        Self { states, shared: core::array::from_fn(|d| d > 0 && states[d] == states[d - 1]) }
+    }
+
+    /// Advances every damper over `dt` (s) with its `inputs` (end-of-step displacement, held
+    /// current, velocity amplitude) and returns the end-of-step forces `[f_ll, f_lr, f_tl, f_tr]`
+    /// (N).
+    pub(crate) fn step(
+        &mut self,
+        params: &VepParams<f64>,
+        inputs: &[DamperInput<f64>; 4],
+        dt: f64,
+    ) -> Result<[f64; 4], StepError> {
+        let shared = self.shared;
+        let reuse: [bool; 4] = core::array::from_fn(|d| shared[d] && inputs[d] == inputs[d - 1]);
+        // A shared state whose input parts from its neighbour's is stored first, from the
+        // unshared damper it shares with (not yet stepped).
+        let mut owner = 0;
+        for d in 0..4 {
+            if !shared[d] {
+                owner = d;
+            } else if !reuse[d] {
+                self.states[d] = self.states[owner];
+            }
+        }
+        self.shared = reuse;
+        let mut forces = [0.0; 4];
+        for d in 0..4 {
+            forces[d] = if reuse[d] {
+                forces[d - 1]
+            } else {
+                step(params, &mut self.states[d], inputs[d], dt)?.force
+            };
+        }
+        Ok(forces)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Against four independently stepped states: equal inputs, inputs that part (a pair, then a
+    /// run of three splitting in the middle), and inputs that agree again.
+    #[test]
+    fn shared_steps_equal_independent_steps() {
+        let params = VepParams::default();
+        let mut dampers = MrDampers::at_rest([0.0; 4]);
+        let mut alone = [DamperState::at_rest(0.0); 4];
+        for n in 0..3000 {
+            let t = n as f64 * 1e-3;
+            let inputs: [DamperInput<f64>; 4] = core::array::from_fn(|d| {
+                let apart = (d == 3 && t > 0.5 && t < 1.0) || (d >= 2 && t > 1.5 && t < 2.5);
+                let offset = if apart { 1e-4 * (d as f64) * t } else { 0.0 };
+                DamperInput {
+                    displacement: 0.004 * (18.85 * t).sin() + offset,
+                    current: if t > 2.0 && d == 1 { 0.5 } else { 1.2 },
+                    velocity_amplitude: 0.075,
+                }
+            });
+            let forces = dampers.step(&params, &inputs, 1e-3).unwrap();
+            for d in 0..4 {
+                let expected = step(&params, &mut alone[d], inputs[d], 1e-3).unwrap().force;
+                assert_eq!(forces[d], expected, "damper {d} at step {n}");
+            }
+        }
+    }
+}
