@@ -191,3 +191,26 @@ impl Record {
         &self.data[offset::DAMPER + DAMPER_SIGNALS.len() * damper + signal]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rows pushed one by one come out as columns in order, across full blocks and a partial one.
+    #[test]
+    fn recorder_transposes_rows_into_columns() {
+        let rows = 2 * BLOCK + 7;
+        let mut recorder = Recorder::with_capacity(rows);
+        for n in 0..rows {
+            let row: [f64; WIDTH] = core::array::from_fn(|c| (1000 * n + c) as f64);
+            recorder.push(&row);
+        }
+        let record = recorder.finish();
+        assert_eq!(record.len(), rows);
+        for c in 0..WIDTH {
+            let expected: Vec<f64> = (0..rows).map(|n| (1000 * n + c) as f64).collect();
+            assert_eq!(record.column_at(c), expected.as_slice(), "column {c}");
+        }
+        assert!(Recorder::with_capacity(0).finish().is_empty());
+    }
+}
