@@ -6,7 +6,7 @@
 //! ẋ_s, ẍ_s, ẋ_u ──validate────────────────────────────────┘
 //! ```
 
-use mr_model::{QuadraticInCurrent, Real, Saturation, velocity_amplitude};
+use mr_model::{QuadraticInCurrent, Real, Saturation, SharedStates, velocity_amplitude};
 
 use crate::current_dynamics::CurrentDynamics;
 use crate::differentiator::{Differentiator, DifferentiatorCoefficients};
@@ -60,12 +60,10 @@ pub struct Controller<T, const N: usize> {
     config: ControllerConfig<T>,
     required: RequiredSignals,
     coefficients: DifferentiatorCoefficients<T>,
-    /// Per-damper memory. A damper whose memory is `shared` is not kept up to date here: its
-    /// memory is that of the nearest damper before it that is not shared.
+    /// Per-damper memory (a shared one is not kept up to date: see [`SharedStates`]).
     dampers: [DamperMemory<T>; N],
-    /// `shared[d]`: damper `d`'s memory equals damper `d − 1`'s (at power-up, and after a tick
-    /// that reused `d − 1`'s command for `d`), known without comparing them field by field.
-    shared: [bool; N],
+    /// Which memories equal their neighbour's (all at power-up), known without comparing them.
+    shared: SharedStates<N>,
 }
 
 impl<T: Real, const N: usize> Controller<T, N> {
@@ -80,7 +78,7 @@ impl<T: Real, const N: usize> Controller<T, N> {
             ),
             config,
             dampers: [DamperMemory::power_up(); N],
-            shared: core::array::from_fn(|d| d > 0),
+            shared: SharedStates::all(),
         })
     }
 
@@ -92,7 +90,7 @@ impl<T: Real, const N: usize> Controller<T, N> {
     /// Forgets all history (filters, observers, fault latches, current dynamics), as at power-up.
     pub fn reset(&mut self) {
         self.dampers = [DamperMemory::power_up(); N];
-        self.shared = core::array::from_fn(|d| d > 0);
+        self.shared = SharedStates::all();
     }
 
     /// One control tick: the commands for all dampers from this tick's measurements.
@@ -116,21 +114,8 @@ impl<T: Real, const N: usize> Controller<T, N> {
             coefficients: &self.coefficients,
             dt,
         };
-        let shared = self.shared;
-        let reuse: [bool; N] =
-            core::array::from_fn(|d| shared[d] && frame.dampers[d] == frame.dampers[d - 1]);
-        // A shared memory whose signals part from its neighbour's is brought up to date first,
-        // from the unshared damper it shares with (untouched so far this tick).
+        let reuse = self.shared.plan(&mut self.dampers, &frame.dampers);
         let dampers = &mut self.dampers;
-        let mut owner = 0;
-        for d in 0..N {
-            if !shared[d] {
-                owner = d;
-            } else if !reuse[d] {
-                dampers[d] = dampers[owner];
-            }
-        }
-        self.shared = reuse;
         // Filled in damper order below (reuse[0] is false: the first damper is always computed).
         let mut commands = [context.safe_command(DamperFaults::default(), None); N];
         for d in 0..N {

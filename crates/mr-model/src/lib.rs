@@ -25,6 +25,7 @@ mod forward;
 mod inverse;
 mod params;
 mod semi_active;
+mod shared;
 mod sinusoid;
 mod velocity_amplitude;
 
@@ -36,6 +37,7 @@ pub use inverse::{
 };
 pub use params::{ParamError, VepParams};
 pub use semi_active::{is_dissipative, passive_off_force};
+pub use shared::SharedStates;
 pub use sinusoid::{LoopSample, LoopSummary, SinusoidTest, SinusoidTestError};
 pub use velocity_amplitude::velocity_amplitude;
 

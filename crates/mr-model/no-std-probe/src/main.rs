@@ -5,8 +5,9 @@
 
 use core::hint::black_box;
 use mr_model::{
-    DamperInput, DamperState, QuadraticInCurrent, SinusoidTest, VepParams, current_for_force,
-    internal_state_from_force, is_dissipative, passive_off_force, step, velocity_amplitude,
+    DamperInput, DamperState, QuadraticInCurrent, SharedStates, SinusoidTest, VepParams,
+    current_for_force, internal_state_from_force, is_dissipative, passive_off_force, step,
+    velocity_amplitude,
 };
 
 /// Exercises the damper model: validation, forward step, vm, inverse, clipping, rig test.
@@ -27,6 +28,9 @@ fn damper_model() -> f32 {
     let quadratic = QuadraticInCurrent::at(&params, internal.internal_velocity, vm);
     let passive = passive_off_force(&params, internal.internal_velocity, vm);
     let dissipative = is_dissipative(force, 0.05);
+    let mut states = [state; 2];
+    let mut sharing = SharedStates::from_fn(|_| black_box(true));
+    let reused = sharing.plan(&mut states, &[input, input])[1] && sharing != SharedStates::all();
     let test = SinusoidTest { frequency: 3.0, amplitude: 0.004, current: 1.0, cycles: 1, dt: 1e-3 };
     let energy = test.run(&params, |s| {
         black_box(s);
@@ -39,6 +43,7 @@ fn damper_model() -> f32 {
         + energy
         + widened.stiffness as f32
         + if valid && dissipative { 1.0 } else { 0.0 }
+        + if reused { 1.0 } else { 0.0 }
 }
 
 /// Exercises the controller: config validation, every law's demand, the 4-damper tick with

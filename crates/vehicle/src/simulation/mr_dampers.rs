@@ -1,19 +1,16 @@
 //! The four MR dampers in the 15-DOF plant: one mr-model state each, advanced once per plant step.
 
-use mr_model::{DamperInput, DamperState, StepError, VepParams, step};
+use mr_model::{DamperInput, DamperState, SharedStates, StepError, VepParams, step};
 
-/// The plant's MR dampers (ll, lr, tl, tr).
-///
-/// The two dampers of a truck see the same relative motion in this model. The model is
-/// deterministic, so while a damper's state and input equal its neighbour's its step is the
-/// neighbour's: its force is copied and its state is not even stored (`shared`) until the inputs
-/// part. Results are bit-identical to stepping every damper.
+/// The plant's MR dampers (ll, lr, tl, tr). The two of a truck see the same motion and are
+/// stepped once while their states and inputs agree ([`SharedStates`]); the results are
+/// bit-identical to stepping every damper.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct MrDampers {
-    /// The states; a `shared` damper's state is that of the nearest unshared damper before it.
+    /// The states (a shared one is not kept up to date).
     states: [DamperState<f64>; 4],
-    /// `shared[d]`: damper `d`'s state equals damper `d − 1`'s.
-    shared: [bool; 4],
+    /// Which states equal their neighbour's.
+    shared: SharedStates<4>,
 }
 
 impl MrDampers {
@@ -21,7 +18,7 @@ impl MrDampers {
     /// each exerts its offset force `f0`.
     pub(crate) fn at_rest(displacement: [f64; 4]) -> Self {
         let states = displacement.map(DamperState::at_rest);
-        Self { states, shared: core::array::from_fn(|d| d > 0 && states[d] == states[d - 1]) }
+        Self { states, shared: SharedStates::from_fn(|d| states[d] == states[d - 1]) }
     }
 
     /// Advances every damper over `dt` (s) with its `inputs` (end-of-step displacement, held
@@ -33,19 +30,7 @@ impl MrDampers {
         inputs: &[DamperInput<f64>; 4],
         dt: f64,
     ) -> Result<[f64; 4], StepError> {
-        let shared = self.shared;
-        let reuse: [bool; 4] = core::array::from_fn(|d| shared[d] && inputs[d] == inputs[d - 1]);
-        // A shared state whose input parts from its neighbour's is stored first, from the
-        // unshared damper it shares with (not yet stepped).
-        let mut owner = 0;
-        for d in 0..4 {
-            if !shared[d] {
-                owner = d;
-            } else if !reuse[d] {
-                self.states[d] = self.states[owner];
-            }
-        }
-        self.shared = reuse;
+        let reuse = self.shared.plan(&mut self.states, inputs);
         let mut forces = [0.0; 4];
         for d in 0..4 {
             forces[d] = if reuse[d] {
