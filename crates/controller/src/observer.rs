@@ -14,7 +14,7 @@
 //! the measured `y`, `ẏ` each tick, which costs nothing), so when the force signal faults the
 //! observer takes over from the last measured state without a transient.
 
-use mr_model::{DamperInput, DamperState, Real, StepError, VepParams, next_state, step};
+use mr_model::{DamperInput, DamperState, Real, StepError, VepParams, step};
 
 use crate::differentiator::{Differentiator, DifferentiatorCoefficients};
 
@@ -129,12 +129,13 @@ impl<T: Real> StateEstimator<T> {
         velocity_amplitude: T,
         dt: T,
     ) -> Result<T, StepError> {
+        let mut model = self.model;
         let input = DamperInput {
             displacement: predicted_displacement,
             current: applied_current,
             velocity_amplitude,
         };
-        next_state(params, &self.model, input, dt).map(|(_, out)| out.internal_velocity)
+        step(params, &mut model, input, dt).map(|out| out.internal_velocity)
     }
 
     /// The force signal was lost: restart its differentiator.

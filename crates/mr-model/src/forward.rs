@@ -114,19 +114,6 @@ pub fn step<T: Real>(
     input: DamperInput<T>,
     dt: T,
 ) -> Result<DamperOutput<T>, StepError> {
-    let (next, output) = next_state(params, state, input, dt)?;
-    *state = next;
-    Ok(output)
-}
-
-/// As [`step`], leaving `state` as it is: the state one step on and the step's output (a
-/// prediction from the present state, for instance).
-pub fn next_state<T: Real>(
-    params: &VepParams<T>,
-    state: &DamperState<T>,
-    input: DamperInput<T>,
-    dt: T,
-) -> Result<(DamperState<T>, DamperOutput<T>), StepError> {
     if !input.displacement.is_finite() {
         return Err(StepError::NonFinite("displacement"));
     }
@@ -150,21 +137,19 @@ pub fn next_state<T: Real>(
         spring_force,
     );
 
-    let next = DamperState {
-        internal_displacement: history + beta * dt * internal_velocity,
-        internal_velocity,
-        previous_internal_displacement: state.internal_displacement,
-        previous_step: dt,
-    };
-    let output = DamperOutput {
+    state.previous_internal_displacement = state.internal_displacement;
+    state.internal_displacement = history + beta * dt * internal_velocity;
+    state.internal_velocity = internal_velocity;
+    state.previous_step = dt;
+
+    Ok(DamperOutput {
         // k (x − y₊) + f0; equals c ẏ + fc tanh(α ẏ) + f0 to the solver's rounding-level residual.
         force: spring_force - params.stiffness * beta * dt * internal_velocity
             + params.force_offset,
         internal_velocity,
         current,
         current_clamped,
-    };
-    Ok((next, output))
+    })
 }
 
 /// The BDF2 history term `ŷ` and weight `β` of `y₊ = ŷ + β dt ẏ₊` for step ratio `ω = dt / dt₋`:
@@ -268,21 +253,6 @@ mod tests {
             let out = step(&p, &mut s, input, 1e-3).unwrap();
             let spring = s.force_at(&p, x);
             assert!((out.force - spring).abs() < 1e-6 * (1.0 + spring.abs()), "n={n}");
-        }
-    }
-
-    #[test]
-    fn next_state_is_step_without_touching_the_state() {
-        let p = params();
-        let mut s = DamperState::default();
-        for n in 1..200 {
-            let x = 0.004 * (0.1 * n as f64).sin();
-            let input = DamperInput { displacement: x, current: 0.8, velocity_amplitude: 0.05 };
-            let before = s;
-            let (next, predicted) = next_state(&p, &s, input, 1e-3).unwrap();
-            assert_eq!(s, before);
-            assert_eq!(step(&p, &mut s, input, 1e-3).unwrap(), predicted);
-            assert_eq!(s, next);
         }
     }
 

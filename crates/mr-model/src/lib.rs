@@ -30,7 +30,7 @@ mod sinusoid;
 mod velocity_amplitude;
 
 pub use coefficients::Coefficients;
-pub use forward::{DamperInput, DamperOutput, DamperState, StepError, next_state, step};
+pub use forward::{DamperInput, DamperOutput, DamperState, StepError, step};
 pub use inverse::{
     CurrentCommand, ForceRange, InternalState, QuadraticInCurrent, Saturation, current_for_force,
     internal_state_from_force,

@@ -6,8 +6,8 @@
 use core::hint::black_box;
 use mr_model::{
     DamperInput, DamperState, QuadraticInCurrent, SharedStates, SinusoidTest, VepParams,
-    current_for_force, internal_state_from_force, is_dissipative, next_state, passive_off_force,
-    step, velocity_amplitude,
+    current_for_force, internal_state_from_force, is_dissipative, passive_off_force, step,
+    velocity_amplitude,
 };
 
 /// Exercises the damper model: validation, forward step, vm, inverse, clipping, rig test.
@@ -23,9 +23,6 @@ fn damper_model() -> f32 {
         Ok(output) => output.force + state.force_at(&params, 0.001),
         Err(_) => 0.0,
     };
-    let predicted = next_state(&params, &state, input, black_box(1e-3))
-        .map(|(next, output)| next.internal_velocity + output.force)
-        .unwrap_or(0.0);
     let internal = internal_state_from_force(&params, 0.001, 0.05, force, 10.0);
     let command = current_for_force(&params, internal.internal_velocity, vm, black_box(800.0));
     let quadratic = QuadraticInCurrent::at(&params, internal.internal_velocity, vm);
@@ -47,7 +44,6 @@ fn damper_model() -> f32 {
         + widened.stiffness as f32
         + if valid && dissipative { 1.0 } else { 0.0 }
         + if reused { 1.0 } else { 0.0 }
-        + predicted
 }
 
 /// Exercises the controller: config validation, every law's demand, the 4-damper tick with
