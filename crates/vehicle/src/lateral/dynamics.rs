@@ -23,16 +23,15 @@ pub struct StageRails {
 
 impl StageRails {
     /// The same rails at every stage (a track offset at rest, or none).
-    pub fn constant(rails: WheelsetRails) -> Self {
+    pub const fn constant(rails: WheelsetRails) -> Self {
         Self { start: rails, middle: rails, end: rails }
     }
 
     /// `rails(τ)` sampled at the three times of a step of `dt` (s) from `t` (s).
     pub fn sample(t: f64, dt: f64, rails: impl Fn(f64) -> WheelsetRails) -> Self {
-        let start = rails(Stage::Start.time(t, dt));
-        let mut samples = Self { start, middle: start, end: start };
-        samples.advance(t, dt, rails);
-        samples
+        let [start, middle, end] =
+            [Stage::Start, Stage::Middle, Stage::End].map(|stage| rails(stage.time(t, dt)));
+        Self { start, middle, end }
     }
 
     /// Moves on to the next step (from `t`, s, of length `dt`, s): this step's end is its start,

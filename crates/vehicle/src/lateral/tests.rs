@@ -5,8 +5,7 @@
 use super::*;
 use core::f64::consts::PI;
 
-const NO_RAILS: StageRails =
-    StageRails { start: [[0.0; 2]; 4], middle: [[0.0; 2]; 4], end: [[0.0; 2]; 4] };
+const NO_RAILS: StageRails = StageRails::constant([[0.0; 2]; 4]);
 
 fn vehicle(params: LateralParams) -> LateralVehicle {
     LateralVehicle::new(params, SecondaryLateralDampers::Hydraulic).unwrap()

@@ -149,14 +149,8 @@ fn run<C: DamperController>(
     // The leading wheelset starts one vehicle length into the track: every wheelset is on it.
     let lead_start = spacing.vehicle_length_m();
     let speed = config.speed_m_s;
-    let rails_at = |t: f64| {
-        let mut rails = [[0.0; 2]; 4];
-        for (rail, s) in rails.iter_mut().zip(spacing.distances_m(lead_start + speed * t)) {
-            let r = track.lateral(s);
-            *rail = [r.left, r.right];
-        }
-        rails
-    };
+    let rails_at =
+        |t: f64| track.lateral_at_wheelsets(lead_start + speed * t, &spacing).map(<[f64; 2]>::from);
     let mut rails = StageRails::sample(0.0, dt, rails_at);
 
     // Static equilibrium: the MR dampers' offset force f0 (all four act alike on the body)
@@ -243,20 +237,18 @@ fn run<C: DamperController>(
         let end = plant.secondary_kinematics(&state);
 
         if mr {
-            // Advance the MR dampers over [t, t + dt] with the held currents.
-            let inputs: [DamperInput<f64>; 4] = core::array::from_fn(|d| {
-                let i = truck_of(d);
-                let relative_acceleration =
-                    outputs.body_acceleration_at_secondary[i] - outputs.truck_acceleration[i];
-                DamperInput {
-                    displacement: end.displacement[i],
-                    current: current[d],
-                    velocity_amplitude: velocity_amplitude(
-                        kinematics.displacement[i],
-                        kinematics.velocity[i],
-                        relative_acceleration,
-                    ),
-                }
+            // Advance the MR dampers over [t, t + dt] with the held currents; vm is per truck.
+            let amplitude: [f64; 2] = core::array::from_fn(|i| {
+                velocity_amplitude(
+                    kinematics.displacement[i],
+                    kinematics.velocity[i],
+                    outputs.body_acceleration_at_secondary[i] - outputs.truck_acceleration[i],
+                )
+            });
+            let inputs: [DamperInput<f64>; 4] = core::array::from_fn(|d| DamperInput {
+                displacement: end.displacement[truck_of(d)],
+                current: current[d],
+                velocity_amplitude: amplitude[truck_of(d)],
             });
             damper_force = dampers
                 .step(&config.damper, &inputs, dt)

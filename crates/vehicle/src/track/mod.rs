@@ -125,7 +125,13 @@ impl Track {
         lead_distance_m: f64,
         spacing: &WheelsetSpacing,
     ) -> [RailLateral; 4] {
-        spacing.distances_m(lead_distance_m).map(|s| self.lateral(s))
+        // Filled in place: `array::map` over the look-ups stays an out-of-line call whose result
+        // is read back through memory at once (a store-forwarding stall in the closed loop).
+        let mut rails = [RailLateral::default(); 4];
+        for (rail, s) in rails.iter_mut().zip(spacing.distances_m(lead_distance_m)) {
+            *rail = self.lateral(s);
+        }
+        rails
     }
 }
 
