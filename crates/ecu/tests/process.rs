@@ -39,8 +39,12 @@ fn good_frames(ecu: &EcuProcess, range: std::ops::Range<u32>) -> CommandFrame {
 #[test]
 fn fault_injection_through_the_socket_and_a_finished_log_on_sigterm() {
     let log = temp_path("faults.mcap");
+    // The link timeout: long enough that a loaded test machine's scheduling delays between the
+    // frames below never reach it, short enough for the silent-sender step to see it.
+    const TIMEOUT_NS: u64 = 250_000_000;
     let toml = format!(
-        "[timing]\nperiod_s = 0.001\n[link]\ntimeout_s = 0.05\nrecovery_frames = 5\n[log]\npath = {:?}\n",
+        "[timing]\nperiod_s = 0.001\n[link]\ntimeout_s = {}\nrecovery_frames = 5\n[log]\npath = {:?}\n",
+        TIMEOUT_NS as f64 * 1e-9,
         log.display().to_string()
     );
     let ecu = start_ecu("faults", &toml, &[]);
@@ -102,8 +106,8 @@ fn fault_injection_through_the_socket_and_a_finished_log_on_sigterm() {
     next += 1;
     let silent_after = next - 1;
 
-    // A silent sender: after 50 ms every command is the safe current with TIMEOUT set.
-    let during = ecu.commands_for(Duration::from_millis(200), 1000);
+    // A silent sender: after the timeout every command is the safe current with TIMEOUT set.
+    let during = ecu.commands_for(Duration::from_millis(4 * TIMEOUT_NS / 1_000_000), 4000);
     let first_timeout = during.iter().position(|c| c.status.contains(LinkStatus::TIMEOUT)).unwrap();
     assert!(during[first_timeout..].iter().all(all_link_safe));
     assert!(during[..first_timeout].iter().all(|c| !c.status.contains(LinkStatus::LINK_FAULT)));
@@ -154,8 +158,8 @@ fn fault_injection_through_the_socket_and_a_finished_log_on_sigterm() {
     }
 
     // "Within one tick after the timeout", from the ECU's own clock: the tick that raised the
-    // timeout is the first whose distance from the last good frame exceeds 50 ms, so it is at
-    // most 50 ms + (its distance from the previous tick) after that frame.
+    // timeout is the first whose distance from the last good frame exceeds the timeout, so it is
+    // at most the timeout + (its distance from the previous tick) after that frame.
     let sensors = log.topic("/ecu/sensors");
     let last_good = sensors.iter().rfind(|m| m.value["sequence"] == silent_after).unwrap().log_time;
     let commands = log.topic("/ecu/commands");
@@ -167,9 +171,9 @@ fn fault_injection_through_the_socket_and_a_finished_log_on_sigterm() {
         })
         .unwrap();
     let (t_fault, t_before) = (commands[k].log_time, commands[k - 1].log_time);
-    assert!(t_fault - last_good > 50_000_000);
-    assert!(t_before - last_good <= 50_000_000);
-    assert!(t_fault - last_good <= 50_000_000 + (t_fault - t_before));
+    assert!(t_fault - last_good > TIMEOUT_NS);
+    assert!(t_before - last_good <= TIMEOUT_NS);
+    assert!(t_fault - last_good <= TIMEOUT_NS + (t_fault - t_before));
     std::fs::remove_file(&log_path).unwrap();
 }
 
