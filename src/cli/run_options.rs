@@ -51,6 +51,17 @@ impl RunOptions {
             .transpose()
     }
 
+    /// The presets `names`, each MR controller's damper model that of `--damper` when given
+    /// ([`study::damper_file::for_controller`]).
+    pub(super) fn suspensions(&self, names: &[String]) -> Result<Vec<Suspension>, CliError> {
+        let damper = self.damper()?;
+        let fitted = |suspension| match &damper {
+            Some(model) => study::damper_file::for_controller(suspension, model),
+            None => suspension,
+        };
+        names.iter().map(|name| preset(name).map(fitted)).collect()
+    }
+
     /// The run configuration: defaults, then the TOML file, then the flags
     /// ([`study::overrides::RunOverrides`]).
     pub(super) fn config(&self) -> Result<SimulationConfig, CliError> {
@@ -138,5 +149,24 @@ pub(super) fn describe_track(config: &SimulationConfig) -> String {
             r.spectrum, r.seed, r.min_wavelength_m, r.max_wavelength_m
         ),
         other => format!("{other:?}"),
+    }
+}
+
+/// One item of `--seeds`: a seed `7` or an inclusive range `1..32`.
+pub(super) fn parse_seeds(item: &str) -> Result<Vec<u64>, String> {
+    let number = |s: &str| {
+        s.trim().parse::<u64>().map_err(|_| format!("`{s}` is not a seed (a non-negative integer)"))
+    };
+    match item.split_once("..") {
+        None => Ok(vec![number(item)?]),
+        Some((first, last)) => {
+            let (first, last) = (number(first)?, number(last)?);
+            if last < first || last - first >= 100_000 {
+                return Err(format!(
+                    "`{item}`: a range runs from a first to a last seed (at most 100000 seeds)"
+                ));
+            }
+            Ok((first..=last).collect())
+        }
     }
 }

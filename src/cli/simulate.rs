@@ -10,7 +10,7 @@ use study::writers::partial_name;
 use vehicle::simulation::{CsvRows, McapRows, SimulationError, Suspension};
 
 use super::CliError;
-use super::run_options::{RunOptions, describe_track, preset};
+use super::run_options::{RunOptions, describe_track};
 
 /// `mrtrain simulate`.
 #[derive(Args, Debug)]
@@ -45,9 +45,8 @@ pub fn simulate_command(args: SimulateArgs) -> Result<(), CliError> {
     let mut config = args.options.config()?;
     let name = args.suspension.clone().unwrap_or_else(|| "configured".into());
     if let Some(name) = &args.suspension {
-        config.suspension = preset(name)?;
-        if let Some(model) = args.options.damper()? {
-            config.suspension = study::damper_file::for_controller(config.suspension, &model);
+        if let Some(suspension) = args.options.suspensions(std::slice::from_ref(name))?.pop() {
+            config.suspension = suspension;
         }
     }
     eprintln!(

@@ -11,8 +11,8 @@ use study::tune::{
 use vehicle::simulation::SimulationConfig;
 
 use super::CliError;
-use super::compare::parse_seeds;
 use super::progress::Progress;
+use super::run_options::parse_seeds;
 use super::run_options::read_toml;
 
 /// `mrtrain tune`.

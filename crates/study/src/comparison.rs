@@ -3,12 +3,15 @@
 //! ± sample standard deviation over the seeds.
 
 use serde::Serialize;
-use vehicle::simulation::{
-    SimulationConfig, SimulationError, SimulationResult, Summary, Suspension, simulate,
-};
+use vehicle::simulation::{SimulationError, SimulationResult, Summary, Suspension};
 use vehicle::track::TrackConfig;
 
 use crate::batch::run_all;
+use crate::run::Run;
+
+/// The suspensions a comparison runs when none are named: the passive reference of thesis
+/// Table 5.5, the MR dampers at zero current, and its two MR laws (clipped NSV, NSF).
+pub const DEFAULT_SUSPENSIONS: [&str; 4] = ["passive", "passive-off", "clipped-nsv", "nsf"];
 
 /// One run of a comparison.
 #[derive(Clone, Debug)]
@@ -133,16 +136,20 @@ impl std::fmt::Display for ComparisonError {
 impl std::error::Error for ComparisonError {}
 
 impl Comparison {
-    /// Runs every `suspensions` entry (label, suspension) on the base config's track, or on the
-    /// random track of each of `seeds`, on `threads` threads. `keep_records` keeps each run's
-    /// time series (for writing them); otherwise only summaries are kept, so memory does not
-    /// grow with the number of runs. `done` is called as each run finishes (progress).
+    /// Runs every `suspensions` entry (label, suspension) on the base run's track (its rails if
+    /// it has them), or on the random track of each of `seeds`, on `threads` threads.
+    /// `keep_records` keeps each run's time series (for writing them); otherwise each run is
+    /// summarised as it runs, so memory grows with neither the duration nor the number of runs.
+    /// Every run's configuration is validated before any starts. `stop` is asked now and then
+    /// by every run (e.g. whether the user pressed Ctrl-C; a stopped run fails with
+    /// [`SimulationError::Interrupted`]); `done` is called as each run finishes (progress).
     pub fn run(
-        base: &SimulationConfig,
+        base: &Run,
         suspensions: &[(String, Suspension)],
         seeds: &[u64],
         threads: usize,
         keep_records: bool,
+        stop: &(dyn Fn() -> bool + Sync),
         done: impl Fn(&str, Option<u64>) + Sync,
     ) -> Result<Self, ComparisonError> {
         if suspensions.is_empty() {
@@ -151,44 +158,46 @@ impl Comparison {
         let seed_list: Vec<Option<u64>> = if seeds.is_empty() {
             vec![None]
         } else {
-            if !matches!(base.track, TrackConfig::Random(_)) {
+            if base.rails.is_some() || !matches!(base.config.track, TrackConfig::Random(_)) {
                 return Err(ComparisonError::SeedsNeedARandomTrack);
             }
             seeds.iter().map(|&s| Some(s)).collect()
         };
-        let mut configs = Vec::new();
+        let mut runs = Vec::new();
         for &seed in &seed_list {
             for (label, suspension) in suspensions {
-                let mut config =
-                    SimulationConfig { suspension: suspension.clone(), ..base.clone() };
-                if let (Some(seed), TrackConfig::Random(random)) = (seed, &mut config.track) {
+                let mut run = base.clone();
+                run.config.suspension = suspension.clone();
+                if let (Some(seed), TrackConfig::Random(random)) = (seed, &mut run.config.track) {
                     random.seed = seed;
                 }
-                configs.push((label.clone(), seed, config));
+                run.validate().map_err(|error| ComparisonError::Run {
+                    suspension: label.clone(),
+                    seed,
+                    error,
+                })?;
+                runs.push((label.clone(), seed, run));
             }
         }
-        let outcomes = run_all(configs.len(), threads, |i| {
-            let (label, seed, config) = &configs[i];
+        let outcomes = run_all(runs.len(), threads, |i| {
+            let (label, seed, run) = &runs[i];
             let outcome = if keep_records {
-                simulate(config).map(|r| (r.summary.clone(), Some(r)))?
+                run.simulate_until(stop).map(|r| (r.summary.clone(), Some(r)))?
             } else {
-                // Summarised online: no record is kept, whatever the number of runs.
-                let run = config.validated()?;
-                let track = run.track()?;
-                (run.simulate_streaming(run.build(&track)?, ())?.0, None)
+                (run.summarise_until(stop)?, None)
             };
             done(label, *seed);
             Ok(outcome)
         });
-        let mut runs = Vec::with_capacity(configs.len());
-        for ((label, seed, _), outcome) in configs.into_iter().zip(outcomes) {
+        let mut compared = Vec::with_capacity(runs.len());
+        for ((label, seed, _), outcome) in runs.into_iter().zip(outcomes) {
             let timed = outcome.map_err(|error| ComparisonError::Run {
                 suspension: label.clone(),
                 seed,
                 error,
             })?;
             let (summary, result) = timed.value;
-            runs.push(ComparedRun {
+            compared.push(ComparedRun {
                 suspension: label,
                 seed,
                 summary,
@@ -199,7 +208,7 @@ impl Comparison {
         Ok(Self {
             suspensions: suspensions.iter().map(|(l, _)| l.clone()).collect(),
             seeds: seed_list,
-            runs,
+            runs: compared,
         })
     }
 
@@ -247,6 +256,7 @@ impl Comparison {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use vehicle::simulation::{SimulationConfig, simulate};
 
     #[test]
     fn mean_and_sample_deviation() {
@@ -265,8 +275,9 @@ mod tests {
             .iter()
             .map(|n| (n.to_string(), Suspension::preset(n).unwrap()))
             .collect();
+        let run = Run { config: base.clone(), rails: None };
         let comparison =
-            Comparison::run(&base, &suspensions, &[3, 4], 2, false, |_, _| {}).unwrap();
+            Comparison::run(&run, &suspensions, &[3, 4], 2, false, &|| false, |_, _| {}).unwrap();
         let stats = comparison.seed_statistics();
         assert_eq!(stats[0].lateral_ratios, vec![1.0, 1.0]);
         for (i, seed) in [3u64, 4].into_iter().enumerate() {
@@ -284,8 +295,46 @@ mod tests {
         }
         assert!(comparison.runs.iter().all(|r| r.result.is_none()));
         assert!(matches!(
-            Comparison::run(&base, &[], &[], 1, false, |_, _| {}),
+            Comparison::run(&run, &[], &[], 1, false, &|| false, |_, _| {}),
             Err(ComparisonError::NoSuspension)
+        ));
+    }
+
+    /// Seeds need the base run's random track; every run is validated before any starts (the
+    /// error names the suspension); a stop request ends the runs with `Interrupted`.
+    #[test]
+    fn bad_comparisons_are_refused_before_running_and_a_stop_ends_them() {
+        let short = SimulationConfig { duration_s: 0.5, ..SimulationConfig::default() };
+        let passive = [("passive".to_string(), Suspension::default())];
+        let ideal = Run {
+            config: SimulationConfig { track: TrackConfig::Ideal {}, ..short.clone() },
+            rails: None,
+        };
+        let rails = Run {
+            config: short.clone(),
+            rails: Some(std::sync::Arc::new(vehicle::track::Track::Ideal)),
+        };
+        for base in [&ideal, &rails] {
+            let refused = Comparison::run(base, &passive, &[1], 1, false, &|| false, |_, _| {});
+            assert!(matches!(refused, Err(ComparisonError::SeedsNeedARandomTrack)));
+        }
+        let mut bad = crate::names::suspension("clipped-nsv").unwrap();
+        if let Suspension::Mr { controller, .. } = &mut bad {
+            controller.damper.stiffness = -1.0;
+        }
+        let suspensions = [passive[0].clone(), ("broken".to_string(), bad)];
+        let started = std::sync::atomic::AtomicUsize::new(0);
+        let base = Run { config: short, rails: None };
+        let error = Comparison::run(&base, &suspensions, &[], 1, false, &|| false, |_, _| {
+            started.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        })
+        .unwrap_err();
+        assert!(error.to_string().starts_with("broken: "), "{error}");
+        assert_eq!(started.into_inner(), 0, "no run starts before every config is checked");
+        let stopped = Comparison::run(&base, &passive, &[], 1, false, &|| true, |_, _| {});
+        assert!(matches!(
+            stopped,
+            Err(ComparisonError::Run { error: SimulationError::Interrupted { .. }, .. })
         ));
     }
 }

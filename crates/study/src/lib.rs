@@ -6,6 +6,7 @@
 //! - [`comparison`]: suspensions × seeds, ratios to a reference, mean ± standard deviation;
 //! - [`damper_file`]: a fitted damper parameter file applied to a run (plant and controller);
 //! - [`overrides`]: the flags and keywords a front end applies over a run configuration;
+//! - [`report`]: a comparison as the text tables the CLI prints (thesis Tables 5.5/5.6 layout);
 //! - [`rig`]: the roller-rig grid of thesis chapter 3 (passive-on currents × speeds);
 //! - [`run`]: a configured run (with rails given apart from the config), whole or until stopped;
 //! - [`stability`]: the names of the linear stability study (vehicles, linear dampers);
@@ -21,6 +22,7 @@ pub mod comparison;
 pub mod damper_file;
 pub mod names;
 pub mod overrides;
+pub mod report;
 pub mod rig;
 pub mod run;
 pub mod stability;

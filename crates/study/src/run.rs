@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use vehicle::simulation::{SimulationConfig, SimulationError, SimulationResult};
+use vehicle::simulation::{SimulationConfig, SimulationError, SimulationResult, Summary, ValidRun};
 use vehicle::track::Track;
 
 /// A run: its configuration and the rails given apart from it, if any.
@@ -22,22 +22,35 @@ impl Run {
         self.config.validate().map(|_| ())
     }
 
-    /// Runs it (on the given rails if any, else on the configured track), stopped with [`SimulationError::Interrupted`] as soon as `stop()` says
-    /// so (it is asked every few hundred steps, e.g. whether the user pressed Ctrl-C).
+    /// Runs it (on the given rails if any, else on the configured track), stopped with
+    /// [`SimulationError::Interrupted`] as soon as `stop()` says so (it is asked every few
+    /// hundred steps, e.g. whether the user pressed Ctrl-C).
     pub fn simulate_until(
         &self,
         stop: &dyn Fn() -> bool,
     ) -> Result<SimulationResult, SimulationError> {
+        self.on_track(|run, track| run.simulate_until(run.build(track)?, stop))
+    }
+
+    /// [`Run::simulate_until`] summarised as it runs, keeping no record (memory does not grow
+    /// with the duration beyond what ride comfort needs); the summary is the record's, bit for
+    /// bit.
+    pub fn summarise_until(&self, stop: &dyn Fn() -> bool) -> Result<Summary, SimulationError> {
+        self.on_track(|run, track| {
+            run.simulate_streaming_until(run.build(track)?, (), stop).map(|(summary, ())| summary)
+        })
+    }
+
+    /// `simulate(validated config, track)` on the given rails, else on the configured track.
+    fn on_track<R>(
+        &self,
+        simulate: impl FnOnce(&ValidRun<'_>, &Track) -> Result<R, SimulationError>,
+    ) -> Result<R, SimulationError> {
         let run = self.config.validated()?;
-        let generated;
-        let track = match &self.rails {
-            Some(track) => track.as_ref(),
-            None => {
-                generated = run.track()?;
-                &generated
-            }
-        };
-        run.simulate_until(run.build(track)?, stop)
+        match &self.rails {
+            Some(track) => simulate(&run, track),
+            None => simulate(&run, &run.track()?),
+        }
     }
 }
 
@@ -72,6 +85,21 @@ mod tests {
         let expected = simulate(&on_rails).unwrap();
         assert_eq!(run.simulate_until(&|| false).unwrap().record, expected.record);
         assert_ne!(expected.record, simulate(&short()).unwrap().record);
+    }
+
+    /// The streamed summary is the recorded run's, on the configured track and on given rails.
+    #[test]
+    fn a_summarised_run_has_the_whole_runs_summary() {
+        let rails =
+            Arc::new(Track::Sinusoid(Sinusoid { amplitude_m: 2e-3, ..Sinusoid::default() }));
+        for run in
+            [Run { config: short(), rails: None }, Run { config: short(), rails: Some(rails) }]
+        {
+            let whole = run.simulate_until(&|| false).unwrap();
+            assert_eq!(run.summarise_until(&|| false).unwrap(), whole.summary);
+        }
+        let error = Run { config: short(), rails: None }.summarise_until(&|| true).unwrap_err();
+        assert!(matches!(error, SimulationError::Interrupted { .. }), "{error}");
     }
 
     #[test]

@@ -227,10 +227,22 @@ impl ValidRun<'_> {
     /// run's duration beyond the two floor accelerations comfort needs (16 bytes per step).
     pub fn simulate_streaming<C: DamperController<4>, S: RowSink>(
         &self,
-        mut closed_loop: VehicleLoop<'_, C>,
+        closed_loop: VehicleLoop<'_, C>,
         sink: S,
     ) -> Result<(Summary, S), SimulationError> {
-        let mut rows = VehicleRows::new((SummaryRows::with_capacity(self.grid.steps), sink));
+        self.simulate_streaming_until(closed_loop, sink, &|| false)
+    }
+
+    /// [`ValidRun::simulate_streaming`], stopped with [`SimulationError::Interrupted`] as soon
+    /// as `stop()` says so (it is asked every few hundred steps).
+    pub fn simulate_streaming_until<C: DamperController<4>, S: RowSink>(
+        &self,
+        mut closed_loop: VehicleLoop<'_, C>,
+        sink: S,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<(Summary, S), SimulationError> {
+        let mut rows =
+            VehicleRows::stoppable((SummaryRows::with_capacity(self.grid.steps), sink), stop);
         let stats = closed_loop.run(&mut rows)?;
         let (summary, sink) = rows.sink;
         let summary = summary.finish(
