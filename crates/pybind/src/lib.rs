@@ -6,19 +6,23 @@
 //! `ValueError`/`TypeError` naming the argument (never a Rust panic).
 //!
 //! One module per bound crate: [`damper`] (mr-model), [`comfort`] (ride-comfort),
-//! [`control`] (controller), [`vehicle`] (vehicle: quarter car and 15-DOF), [`stability`]
+//! [`control`] (controller), [`vehicle`] (the 15-DOF vehicle: runs and batches) with its
+//! [`vehicle_result`] and the run [`arguments`] it shares with [`quarter_car`], [`stability`]
 //! (running stability and the roller-rig grid), [`sweep`] (study: sweeps and gain tuning).
 //! The conversions shared by all of them live in [`convert`].
 
+pub mod arguments;
 pub mod comfort;
 pub mod control;
 pub mod convert;
 pub mod damper;
 pub mod interrupt;
+pub mod quarter_car;
 pub mod signals;
 pub mod stability;
 pub mod sweep;
 pub mod vehicle;
+pub mod vehicle_result;
 
 use pyo3::prelude::*;
 
@@ -60,12 +64,12 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MODE_OBSERVER", control::MODE_OBSERVER)?;
     m.add("MODE_OBSERVER_TAKEOVER", control::MODE_OBSERVER_TAKEOVER)?;
     m.add("MODE_SAFE_CURRENT", control::MODE_SAFE_CURRENT)?;
-    m.add_class::<vehicle::VehicleResult>()?;
-    m.add_class::<vehicle::FloorComfort>()?;
-    m.add_class::<vehicle::QuarterCarResult>()?;
+    m.add_class::<vehicle_result::VehicleResult>()?;
+    m.add_class::<vehicle_result::FloorComfort>()?;
+    m.add_class::<quarter_car::QuarterCarResult>()?;
     m.add_function(wrap_pyfunction!(vehicle::simulate_vehicle, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::compare, m)?)?;
-    m.add_function(wrap_pyfunction!(vehicle::simulate_quarter_car, m)?)?;
+    m.add_function(wrap_pyfunction!(quarter_car::simulate_quarter_car, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::suspension_presets, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::track, m)?)?;
     m.add_function(wrap_pyfunction!(stability::stability, m)?)?;

@@ -1,7 +1,9 @@
 //! Summary statistics of a run: RMS and peak accelerations (thesis Tables 5.5/5.6), damper
 //! effort, and ride comfort at the floor points over the truck centres.
 
-use ride_comfort::{Direction, bogie_frame_stability, lateral_comfort, sperling};
+use ride_comfort::{
+    ComfortError, ComfortRating, Direction, bogie_frame_stability, lateral_comfort, sperling,
+};
 use serde::Serialize;
 
 use super::Record;
@@ -20,6 +22,22 @@ pub struct FloorComfort {
     pub windows: usize,
     /// Sperling ride index `Wz` (lateral weighting).
     pub sperling_wz: f64,
+}
+
+impl FloorComfort {
+    /// Ride comfort of a floor point's lateral acceleration `acceleration` (m/s²) sampled at
+    /// `fs` (Hz): UIC 513 `N_y` over 5 s windows and Sperling `Wz` (`docs/physics.md` §7). Fails
+    /// for a record shorter than one window or a sample rate the weighting filters cannot run at.
+    pub fn of(acceleration: &[f64], fs: f64) -> Result<Self, ComfortError> {
+        let uic = lateral_comfort(acceleration, fs)?;
+        let wz = sperling(acceleration, fs, Direction::Lateral)?;
+        Ok(Self { n_y: uic.n_y, a_yp95: uic.a_yp95, windows: uic.windows, sperling_wz: wz.wz })
+    }
+
+    /// The UIC 513 rating of `n_y` ("very good" … "very poor").
+    pub fn rating(&self) -> ComfortRating {
+        ComfortRating::from_index(self.n_y)
+    }
 }
 
 /// The EN 14363 bogie-frame stability criterion of a run (`docs/physics.md` §9), the worst of
@@ -123,17 +141,8 @@ impl SummaryRows {
         let comfort = self
             .floor
             .iter()
-            .map(|a| {
-                let uic = lateral_comfort(a, fs)?;
-                let wz = sperling(a, fs, Direction::Lateral)?;
-                Ok(FloorComfort {
-                    n_y: uic.n_y,
-                    a_yp95: uic.a_yp95,
-                    windows: uic.windows,
-                    sperling_wz: wz.wz,
-                })
-            })
-            .collect::<Result<Vec<_>, ride_comfort::ComfortError>>();
+            .map(|a| FloorComfort::of(a, fs))
+            .collect::<Result<Vec<_>, ComfortError>>();
         let (floor_comfort, comfort_note) = match comfort {
             Ok(c) => (Some([c[0].clone(), c[1].clone()]), None),
             Err(e) => (None, Some(e.to_string())),
