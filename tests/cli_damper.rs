@@ -1,5 +1,6 @@
-//! `mrtrain damper fit/check/loop` end to end: a fit of synthetic rig files, its TOML read back by
-//! `check` and `loop`, and bad files refused with one error line and exit code 2.
+//! `mrtrain damper fit/check/loop/rig` end to end: a fit of synthetic rig files, its TOML read back
+//! by `check` and `loop`, bad files refused with one error line and exit code 2, and the closed-loop
+//! rig's CSV and MCAP log of the same run.
 
 use identification::synthetic::SinusoidRecord;
 use mr_model::{DamperModel, VepParams};
@@ -264,4 +265,66 @@ fn a_fitted_file_drops_into_every_command() {
     let out = Command::new(&ecu).args(["--damper", bw_arg, "--print-config"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     std::fs::remove_dir_all(d).ok();
+}
+
+/// `damper rig --mcap` logs the run it prints: the log's channels hold exactly the CSV's columns
+/// with their units, one message per CSV row, at the CSV's times and with its values (to the
+/// CSV's ten significant digits).
+#[test]
+fn rig_log_holds_the_rows_of_its_csv() {
+    let path = dir("rig").join("rig.mcap");
+    let args = ["damper", "rig", "--law", "clipped-nsv", "--freq", "2", "--amp", "0.01"];
+    let output =
+        mrtrain(&[&args[..], &["--cycles", "2", "--mcap", path.to_str().unwrap()]].concat());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let csv = String::from_utf8(output.stdout).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<(String, String)> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|h| {
+            let (name, unit) = h.split_once(" [").unwrap();
+            (name.to_string(), unit.trim_end_matches(']').to_string())
+        })
+        .collect();
+    let rows: Vec<Vec<f64>> =
+        lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 1001, "2 cycles at 2 Hz sampled every ms, and the last sample");
+    let log = telemetry::read_log(&path).unwrap();
+    std::fs::remove_dir_all(path.parent().unwrap()).ok();
+    let mut logged = vec![("t".to_string(), "s".to_string())];
+    for (topic, channel) in &log.channels {
+        assert!(topic.starts_with("/clipped-nsv/"), "{topic}");
+        assert_eq!(log.topic(topic).len(), rows.len(), "{topic}: a message per CSV row");
+        let schema: serde_json::Value = serde_json::from_str(&channel.schema).unwrap();
+        for (name, field) in schema["properties"].as_object().unwrap() {
+            logged.push((name.clone(), field["description"].as_str().unwrap().to_string()));
+        }
+    }
+    let (mut sorted_header, mut sorted_logged) = (header.clone(), logged);
+    sorted_header.sort();
+    sorted_logged.sort();
+    assert_eq!(sorted_logged, sorted_header, "the log's fields are the CSV's columns");
+    for (topic, messages) in &log.messages {
+        for (row, message) in rows.iter().zip(messages) {
+            assert_eq!(message.log_time, (row[0] * 1e9).round() as u64, "{topic}");
+            for (name, value) in message.value.as_object().unwrap() {
+                let column = header.iter().position(|(n, _)| n == name).unwrap();
+                let (logged, printed) = (value.as_f64().unwrap(), row[column]);
+                assert!(
+                    (logged - printed).abs() <= 1e-9 * logged.abs(),
+                    "{name}: {logged} vs {printed}"
+                );
+            }
+        }
+    }
+    let current = header.iter().position(|(n, _)| n == "current").unwrap();
+    assert!(rows.iter().any(|r| r[current] > 0.1), "the law commands a current");
+    for (law, freq, flag) in [("nsf", "0", "--freq"), ("active-nsv", "2", "--law")] {
+        let output = mrtrain(&["damper", "rig", "--law", law, "--freq", freq, "--amp", "0.01"]);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(flag) && stderr.lines().count() == 1, "{stderr}");
+    }
 }

@@ -1,5 +1,6 @@
-//! `mrtrain damper loop|fit|check`: the sinusoid test of the forward model, identification of a
-//! model from rig records, and the errors of a parameter file on records.
+//! `mrtrain damper loop|fit|check|rig`: the sinusoid test of the forward model, identification of
+//! a model from rig records, the errors of a parameter file on records, and one damper under a
+//! law's controller on the rig in closed loop ([`study::damper_rig`]).
 
 use super::CliError;
 use clap::{Args, Subcommand, ValueEnum};
@@ -9,6 +10,8 @@ use mr_model::{
 };
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
+use study::damper_rig::{RigError, SinusoidStroke};
+use vehicle::simulation::SimulationError;
 
 #[derive(Subcommand, Debug)]
 pub enum DamperCommand {
@@ -20,6 +23,32 @@ pub enum DamperCommand {
     Fit(FitArgs),
     /// Per-test errors (NRMSE, peak force, energy per cycle) of a parameter file on records.
     Check(CheckArgs),
+    /// One MR damper on the test rig in closed loop: a law's controller commands it along the
+    /// stroke `x = A sin 2πft` from rest; prints CSV `t [s],displacement [m],current [A],
+    /// desired_force [N],force [N]` of every sample, and logs it as MCAP on request.
+    Rig(RigArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct RigArgs {
+    /// The law: an MR preset (passive-off, passive-on, clipped-nsv, nsf, …).
+    #[arg(long)]
+    law: String,
+    /// Stroke frequency, Hz.
+    #[arg(long)]
+    freq: f64,
+    /// Stroke amplitude, m.
+    #[arg(long)]
+    amp: f64,
+    /// Cycles from rest.
+    #[arg(long, default_value_t = 5)]
+    cycles: u32,
+    /// Sample interval of the rig and the controller, s.
+    #[arg(long, default_value_t = 1e-3)]
+    dt: f64,
+    /// Also log the run as MCAP here (channels `/<law>/rig` and `/<law>/damper`).
+    #[arg(long, value_name = "PATH")]
+    mcap: Option<PathBuf>,
 }
 
 /// The current-law kind of a Bouc–Wen or Spencer fit.
@@ -127,6 +156,40 @@ pub fn run(command: DamperCommand) -> Result<(), CliError> {
         DamperCommand::Loop(args) => run_loop(&args),
         DamperCommand::Fit(args) => run_fit(&args),
         DamperCommand::Check(args) => run_check(&args),
+        DamperCommand::Rig(args) => run_rig(&args),
+    }
+}
+
+fn run_rig(args: &RigArgs) -> Result<(), CliError> {
+    let stroke = SinusoidStroke {
+        frequency_hz: args.freq,
+        amplitude_m: args.amp,
+        cycles: args.cycles,
+        dt_s: args.dt,
+    };
+    let record = study::damper_rig::run_law(&args.law, &stroke).map_err(|e| match e {
+        RigError::Law(e) => CliError::input(format!("--law: {e}")),
+        RigError::Run(SimulationError::Invalid(e)) => CliError::input(format!(
+            "--{} {}: must be {}",
+            rig_flag(e.field),
+            e.value,
+            e.requirement
+        )),
+        RigError::Run(e) => CliError::run(e.to_string()),
+    })?;
+    if let Some(path) = &args.mcap {
+        record.write_mcap(&args.law, path).map_err(|e| CliError::run(format!("--mcap: {e}")))?;
+    }
+    record.write_csv(BufWriter::new(std::io::stdout().lock())).map_err(CliError::output)
+}
+
+/// The flag of a [`SinusoidStroke`] field.
+fn rig_flag(field: &str) -> &str {
+    match field {
+        "frequency_hz" => "freq",
+        "amplitude_m" => "amp",
+        "dt_s" => "dt",
+        other => other,
     }
 }
 

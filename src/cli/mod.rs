@@ -27,7 +27,8 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// MR damper model: hysteresis loops, identification from rig records, checks.
+    /// MR damper model: hysteresis loops, identification from rig records, checks, the rig in
+    /// closed loop.
     #[command(subcommand)]
     Damper(damper::DamperCommand),
     /// Ride comfort of an acceleration record (CSV): UIC 513 / EN 12299 N_MV with its rating,

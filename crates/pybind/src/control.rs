@@ -9,7 +9,6 @@ use std::sync::{Mutex, MutexGuard};
 
 use crate::convert::{Samples, common_length, require_positive};
 use crate::damper::{DamperParams, params_or_default, saturation_code};
-use crate::signals::velocity_amplitude_of_record;
 use controller::{
     ControllerConfig, DamperCommand, DamperMode, DamperSignals, Frame, GroundhookGains, LawConfig,
     NsfGains, NsvGains, OnOffGains, PassiveOnGains, SkyhookGains, ViscousGains,
@@ -21,6 +20,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use vehicle::simulation::{
     DamperController, DamperCurrent, RigSignals, SimulationError, run_damper_rig,
+    velocity_amplitude_of_record,
 };
 
 /// `mode` code: normal control, internal state from the force sensor.
@@ -611,7 +611,7 @@ impl Controller {
         });
         let forces = forces.map_err(|e| PyValueError::new_err(e.to_string()))?;
         let mut table = Columns::default();
-        for (command, force) in tabled.iter().zip(forces.0) {
+        for (command, force) in tabled.iter().zip(forces.force) {
             table.push(command, force);
         }
         Ok(table.into_run(py))

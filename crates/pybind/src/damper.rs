@@ -8,7 +8,6 @@
 //! long record is simulated, and no NumPy buffer is read while Python code could write to it.
 
 use crate::convert::{ArrayPair, Samples, common_length, require_positive};
-use crate::signals::velocity_amplitude_of_record;
 use identification::{FitOptions, Record};
 use mr_model::{
     BoucWenParams, DamperInput, DamperModel, DamperState, ModelInput, Saturation, SinusoidTest,
@@ -20,6 +19,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pyo3::types::PyList;
 use std::ffi::CString;
+use vehicle::simulation::velocity_amplitude_of_record;
 
 /// Parameters of the current-frequency-amplitude dependent VEP damper model (thesis Table 4.2, SI).
 ///

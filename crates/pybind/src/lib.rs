@@ -18,7 +18,6 @@ pub mod convert;
 pub mod damper;
 pub mod interrupt;
 pub mod quarter_car;
-pub mod signals;
 pub mod stability;
 pub mod sweep;
 pub mod vehicle;

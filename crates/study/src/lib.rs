@@ -4,6 +4,7 @@
 //! - [`names`]: every preset and spectrum name, one spelling and one error text;
 //! - [`batch`]: independent runs on all cores, keeping only what the caller asks for;
 //! - [`comparison`]: suspensions × seeds, ratios to a reference, mean ± standard deviation;
+//! - [`damper_rig`]: one MR damper under a law's controller on the test rig (a sinusoidal stroke);
 //! - [`damper_file`]: a fitted damper parameter file applied to a run (plant and controller);
 //! - [`overrides`]: the flags and keywords a front end applies over a run configuration;
 //! - [`report`]: a comparison as the text tables the CLI prints (thesis Tables 5.5/5.6 layout);
@@ -20,6 +21,7 @@
 pub mod batch;
 pub mod comparison;
 pub mod damper_file;
+pub mod damper_rig;
 pub mod names;
 pub mod overrides;
 pub mod report;

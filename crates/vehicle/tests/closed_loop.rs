@@ -6,8 +6,9 @@ use controller::{LawConfig, ViscousGains};
 use vehicle::lateral::dof;
 use vehicle::signal::rms;
 use vehicle::simulation::{
-    QuarterCarSimulation, SimulationConfig, SimulationError, SimulationResult, Suspension,
-    simulate, simulate_quarter_car, write_csv, write_mcap,
+    QuarterCarResult, QuarterCarSimulation, RigRecord, RigSignals, SimulationConfig,
+    SimulationError, SimulationResult, Suspension, run_damper_rig, simulate, simulate_quarter_car,
+    velocity_amplitude_of_record, write_csv, write_mcap,
 };
 use vehicle::track::{RandomTrack, Sinusoid, TrackConfig};
 
@@ -111,26 +112,56 @@ fn quarter_car_mcap_log_reads_back_every_sample_bit_for_bit() {
     let result = simulate_quarter_car(&config).unwrap();
     let path = std::env::temp_dir().join(format!("mrtrain-test-qc-{}.mcap", std::process::id()));
     let written = result.write_mcap("clipped-nsv", &path).unwrap();
-    let log = telemetry::read_log(&path).unwrap();
-    std::fs::remove_file(&path).ok();
     let samples = result.time.len();
     assert_eq!(samples, 500);
     assert_eq!(written as usize, 2 * samples);
-    let plant = log.topic("/clipped-nsv/quarter_car");
-    let damper = log.topic("/clipped-nsv/damper");
-    assert_eq!((plant.len(), damper.len()), (samples, samples));
-    for n in [0, 1, samples / 2, samples - 1] {
-        assert_eq!(plant[n].log_time, (result.time[n] * 1e9).round() as u64);
-        let value = |m: &telemetry::LoggedMessage, key: &str| m.value[key].as_f64().unwrap();
-        assert_eq!(value(&plant[n], "sprung_acceleration"), result.sprung_acceleration[n]);
-        assert_eq!(value(&plant[n], "relative_velocity"), result.relative_velocity[n]);
-        assert_eq!(value(&damper[n], "force"), result.force[n]);
-        assert_eq!(value(&damper[n], "current"), result.current[n]);
-    }
+    let columns = QuarterCarResult::columns();
+    let r = &result;
+    common::assert_log_holds_rows(&path, "clipped-nsv", &columns, samples, |n| {
+        vec![
+            r.time[n],
+            r.sprung_displacement[n],
+            r.sprung_acceleration[n],
+            r.relative_displacement[n],
+            r.relative_velocity[n],
+            r.force[n],
+            r.desired_force[n],
+            r.current[n],
+        ]
+    });
+    std::fs::remove_file(&path).ok();
     // The MR law really commands a current (the log is not of a passive run).
-    assert!(damper.iter().any(|m| m.value["current"].as_f64().unwrap() > 0.1));
-    let schema = &log.channels["/clipped-nsv/damper"].schema;
-    assert!(schema.contains("\"current\"") && schema.contains("\"A\""), "{schema}");
+    assert!(result.current.iter().any(|&i| i > 0.1));
+}
+
+/// The damper rig's record goes through the same MCAP writer: channels `/<prefix>/rig` and
+/// `/damper`, every sample bit for bit, under an MR law that commands a varying current.
+#[test]
+fn damper_rig_mcap_log_reads_back_every_sample_bit_for_bit() {
+    let dt = 1e-3;
+    let x: Vec<f64> = (0..800).map(|k| 0.01 * (12.566 * k as f64 * dt).sin()).collect();
+    let vm = velocity_amplitude_of_record(&x, dt);
+    let signals = RigSignals {
+        displacement: &x,
+        velocity_amplitude: &vm,
+        body_velocity: None,
+        body_acceleration: None,
+        bogie_velocity: None,
+    };
+    let Some(Suspension::Mr { controller, .. }) = Suspension::preset("clipped-nsv") else {
+        panic!("clipped-nsv is an MR preset")
+    };
+    let law = controller::Controller::<f64, 1>::new(controller).unwrap();
+    let record = run_damper_rig(signals, dt, controller.damper, law).unwrap();
+    let path = std::env::temp_dir().join(format!("mrtrain-test-rig-{}.mcap", std::process::id()));
+    let written = record.write_mcap("clipped-nsv", &path).unwrap();
+    assert_eq!((record.len(), written as usize), (800, 2 * 800));
+    let columns = RigRecord::columns();
+    common::assert_log_holds_rows(&path, "clipped-nsv", &columns, 800, |k| record.row(k).to_vec());
+    std::fs::remove_file(&path).ok();
+    let (low, high) =
+        record.current.iter().fold((f64::MAX, 0.0f64), |(l, h), &i| (l.min(i), h.max(i)));
+    assert!(high - low > 0.1, "the law varies its current: {low}..{high} A");
 }
 
 #[test]

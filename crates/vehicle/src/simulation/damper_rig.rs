@@ -3,10 +3,15 @@
 //! signals for the law. The controller's current of tick `k` is held over the step to sample
 //! `k + 1`, as on the vehicle.
 
+use std::path::Path;
+
 use controller::DamperSignals;
+use telemetry::TelemetryError;
 
 use super::closed_loop::{Actuation, ClosedLoop, Observer, StepView};
+use super::output::{McapRows, csv_header, csv_line};
 use super::plant::{DamperForces, DamperMotion, Plant};
+use super::record::Column;
 use super::{DamperController, SimulationError, TimeGrid};
 use mr_model::{DamperModel, VepParams};
 
@@ -127,27 +132,131 @@ impl Plant<1> for DamperRig<'_> {
     }
 }
 
-/// The damper force at every sample of a rig run, N.
+/// The record of a rig run, one entry per sample of the stroke (sample `k` at `k·dt`).
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct RigForces(pub Vec<f64>);
+pub struct RigRecord {
+    /// Time, s.
+    pub time: Vec<f64>,
+    /// Displacement across the damper, m (the stroke).
+    pub displacement: Vec<f64>,
+    /// The coil current held over the step from the sample, A.
+    pub current: Vec<f64>,
+    /// The law's desired force, N (NaN on the safe current).
+    pub desired_force: Vec<f64>,
+    /// The damper force, N.
+    pub force: Vec<f64>,
+}
 
-impl Observer<DamperRig<'_>, 1> for RigForces {
-    fn begin_step(&mut self, _: f64, _: &usize) {}
+impl RigRecord {
+    /// The record's columns: time, the stroke (group `rig`) and the damper's signals (group
+    /// `damper`), in the order of the fields.
+    pub fn columns() -> Vec<Column> {
+        let column = |name: &str, unit, group| Column { name: name.into(), unit, group };
+        vec![
+            column("t", "s", "time"),
+            column("displacement", "m", "rig"),
+            column("current", "A", "damper"),
+            column("desired_force", "N", "damper"),
+            column("force", "N", "damper"),
+        ]
+    }
 
-    fn end_step(&mut self, step: &StepView<'_, DamperRig<'_>, 1>) {
-        self.0.push(step.force[0]);
+    /// Sample `k` as a row of [`RigRecord::columns`].
+    pub fn row(&self, k: usize) -> [f64; 5] {
+        [self.time[k], self.displacement[k], self.current[k], self.desired_force[k], self.force[k]]
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.time.len()
+    }
+
+    /// Whether the record has no sample.
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
+    }
+
+    /// Writes the record as CSV to `out`: the header `name [unit]` of [`RigRecord::columns`],
+    /// then a line per sample in the format of the 15-DOF record's CSV ([`super::CsvRows`]).
+    pub fn write_csv(&self, mut out: impl std::io::Write) -> std::io::Result<()> {
+        writeln!(out, "{}", csv_header(&Self::columns()))?;
+        let mut line = String::new();
+        for k in 0..self.len() {
+            csv_line(&mut line, &self.row(k));
+            writeln!(out, "{line}")?;
+        }
+        out.flush()
+    }
+
+    /// Writes the record to an MCAP file at `path` ([`McapRows`], channels `/<prefix>/rig` and
+    /// `/<prefix>/damper`); the number of messages written.
+    pub fn write_mcap(&self, prefix: &str, path: &Path) -> Result<u64, TelemetryError> {
+        let mut mcap = McapRows::with_columns(path, prefix, Self::columns())?;
+        for k in 0..self.len() {
+            mcap.push_row(&self.row(k));
+        }
+        mcap.finish()
     }
 }
 
+impl Observer<DamperRig<'_>, 1> for RigRecord {
+    fn begin_step(&mut self, t: f64, _: &usize) {
+        self.time.push(t);
+    }
+
+    fn end_step(&mut self, step: &StepView<'_, DamperRig<'_>, 1>) {
+        self.displacement.push(step.motion[0].displacement);
+        self.current.push(step.current[0]);
+        self.desired_force.push(step.desired_force[0]);
+        self.force.push(step.force[0]);
+    }
+}
+
+/// Velocity amplitude `vm[n]` (m/s) of a displacement record `x` (m) sampled every `dt` (s):
+/// the plant's `vm` for a stroke that was not recorded with one.
+///
+/// `ẋ` and `ẍ` come from second-order finite differences and feed `mr_model::velocity_amplitude`
+/// (`docs/physics.md` §1, `vm = sqrt(max(ẋ² − ẍ x, 0))`):
+///
+/// ```text
+/// interior:  ẋ[n] = (x[n+1] − x[n−1]) / 2dt,   ẍ[n] = (x[n+1] − 2x[n] + x[n−1]) / dt²
+/// ends:      ẋ[0] = (−3x[0] + 4x[1] − x[2]) / 2dt (mirrored at the last sample),
+///            ẍ[0] = ẍ[1], ẍ[N−1] = ẍ[N−2]
+/// ```
+///
+/// The central differences look one sample ahead, so the estimate is for offline records (a
+/// controller estimates `vm` causally). For `x = A sin ωt` the interior estimate is `Aω` to a
+/// relative `O((ω dt)²)`. Needs `x.len() ≥ 3` (returns an empty vector otherwise).
+pub fn velocity_amplitude_of_record(x: &[f64], dt: f64) -> Vec<f64> {
+    let n = x.len();
+    if n < 3 {
+        return Vec::new();
+    }
+    let velocity = |k: usize| -> f64 {
+        if k == 0 {
+            (-3.0 * x[0] + 4.0 * x[1] - x[2]) / (2.0 * dt)
+        } else if k == n - 1 {
+            (3.0 * x[n - 1] - 4.0 * x[n - 2] + x[n - 3]) / (2.0 * dt)
+        } else {
+            (x[k + 1] - x[k - 1]) / (2.0 * dt)
+        }
+    };
+    let acceleration = |k: usize| -> f64 {
+        let centre = k.clamp(1, n - 2);
+        (x[centre + 1] - 2.0 * x[centre] + x[centre - 1]) / (dt * dt)
+    };
+    (0..n).map(|k| mr_model::velocity_amplitude(x[k], velocity(k), acceleration(k))).collect()
+}
+
 /// Runs the MR damper `damper` on the rig through `signals` sampled every `dt` (s), commanded by
-/// `controller` at every sample; returns the damper force at each sample (N). The damper starts
-/// relaxed (force `f0`).
+/// `controller` at every sample; returns the record of every sample. The damper starts relaxed
+/// (force `f0`).
 pub fn run_damper_rig<C: DamperController<1>>(
     signals: RigSignals<'_>,
     dt: f64,
     damper: VepParams<f64>,
     controller: C,
-) -> Result<RigForces, SimulationError> {
+) -> Result<RigRecord, SimulationError> {
     signals.validate()?;
     damper.validate().map_err(SimulationError::Damper)?;
     if !(dt.is_finite() && dt > 0.0) {
@@ -158,9 +267,9 @@ pub fn run_damper_rig<C: DamperController<1>>(
     let actuation =
         Actuation::Mr { controller, damper: DamperModel::Vep(damper), noise: Default::default() };
     let mut closed_loop = ClosedLoop::new(DamperRig { signals, sample: 0 }, actuation, grid);
-    let mut forces = RigForces(Vec::with_capacity(samples));
-    closed_loop.run(&mut forces)?;
-    Ok(forces)
+    let mut record = RigRecord::default();
+    closed_loop.run(&mut record)?;
+    Ok(record)
 }
 
 #[cfg(test)]
@@ -198,7 +307,9 @@ mod tests {
             let input = DamperInput { displacement: x[k], current: 1.2, velocity_amplitude: vm[k] };
             expected.push(step(&params, &mut state, input, dt).unwrap().force);
         }
-        assert_eq!(forces.0, expected);
+        assert_eq!(forces.force, expected);
+        assert_eq!(forces.current, vec![1.2; x.len()]);
+        assert_eq!((forces.displacement, forces.time[2]), (x, 2.0 * dt));
     }
 
     #[test]

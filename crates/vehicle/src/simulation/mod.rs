@@ -26,7 +26,9 @@ pub use batch::run_batch;
 pub use closed_loop::{Actuation, ClosedLoop, INTERRUPT_STEPS, LoopStats, Observer, StepView};
 pub use config::{SensorNoise, SimulationConfig, SimulationError, Suspension, TimeGrid};
 pub use controller_port::{DamperController, DamperCurrent};
-pub use damper_rig::{DamperRig, RigForces, RigSignals, run_damper_rig};
+pub use damper_rig::{
+    DamperRig, RigRecord, RigSignals, run_damper_rig, velocity_amplitude_of_record,
+};
 pub use output::{CsvRows, McapRows, write_csv, write_mcap};
 pub use plant::{DamperForces, DamperMotion, IdealLaw, Plant};
 pub use quarter_car::{QuarterCarResult, QuarterCarSimulation, simulate_quarter_car};

@@ -31,9 +31,7 @@ impl CsvRows {
     /// Creates `path` and writes the header.
     pub fn create(path: &Path) -> std::io::Result<Self> {
         let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
-        let header: Vec<String> =
-            super::record::columns().iter().map(|c| format!("{} [{}]", c.name, c.unit)).collect();
-        writeln!(out, "{}", header.join(","))?;
+        writeln!(out, "{}", csv_header(&super::record::columns()))?;
         Ok(Self { out, line: String::with_capacity(24 * WIDTH), error: None })
     }
 
@@ -51,19 +49,31 @@ impl RowSink for CsvRows {
         if self.error.is_some() {
             return;
         }
-        self.line.clear();
-        for (i, value) in row.iter().enumerate() {
-            if i > 0 {
-                self.line.push(',');
-            }
-            if i == 0 {
-                self.line.push_str(&format!("{value:.6}"));
-            } else {
-                self.line.push_str(&format!("{value:.9e}"));
-            }
-        }
+        csv_line(&mut self.line, row);
         if let Err(error) = writeln!(self.out, "{}", self.line) {
             self.error = Some(error);
+        }
+    }
+}
+
+/// The CSV header of `columns`: `name [unit]`, comma-separated.
+pub(super) fn csv_header(columns: &[Column]) -> String {
+    let header: Vec<String> = columns.iter().map(|c| format!("{} [{}]", c.name, c.unit)).collect();
+    header.join(",")
+}
+
+/// One CSV line of `row` into `line` (cleared first, no newline): the first value (the time, s)
+/// with 6 decimals, every other as `{:.9e}`.
+pub(super) fn csv_line(line: &mut String, row: &[f64]) {
+    line.clear();
+    for (i, value) in row.iter().enumerate() {
+        if i > 0 {
+            line.push(',');
+        }
+        if i == 0 {
+            line.push_str(&format!("{value:.6}"));
+        } else {
+            line.push_str(&format!("{value:.9e}"));
         }
     }
 }
