@@ -312,6 +312,22 @@ mod tests {
         assert_eq!((forces.displacement, forces.time[2]), (x, 2.0 * dt));
     }
 
+    /// For `x = A sin ωt` the estimate is `Aω` (the sinusoid's velocity amplitude) to a relative
+    /// `(ω dt)²` inside the record and at both ends; a record too short to difference is empty.
+    #[test]
+    fn velocity_amplitude_of_a_sinusoid_is_its_amplitude_times_omega() {
+        let (amplitude, omega, dt) = (0.004, 2.0 * std::f64::consts::PI * 3.0, 1e-3);
+        let x: Vec<f64> = (0..1000).map(|k| amplitude * (omega * k as f64 * dt).sin()).collect();
+        let vm = velocity_amplitude_of_record(&x, dt);
+        assert_eq!(vm.len(), x.len());
+        let bound = (omega * dt).powi(2);
+        for (k, v) in vm.iter().enumerate() {
+            let error = (v - amplitude * omega).abs() / (amplitude * omega);
+            assert!(error < bound, "sample {k}: {v} m/s, relative error {error:.2e}");
+        }
+        assert!(velocity_amplitude_of_record(&x[..2], dt).is_empty());
+    }
+
     #[test]
     fn bad_records_are_refused_naming_the_signal() {
         let x = [0.0, 1e-3, f64::NAN];
