@@ -86,13 +86,7 @@ pub fn run_law(law: &str, stroke: &SinusoidStroke) -> Result<RigRecord, RigError
     };
     let displacement = stroke.samples().map_err(RigError::Run)?;
     let velocity_amplitude = velocity_amplitude_of_record(&displacement, stroke.dt_s);
-    let signals = RigSignals {
-        displacement: &displacement,
-        velocity_amplitude: &velocity_amplitude,
-        body_velocity: None,
-        body_acceleration: None,
-        bogie_velocity: None,
-    };
+    let signals = RigSignals::stroke(&displacement, &velocity_amplitude);
     let law_controller = Controller::<f64, 1>::new(controller)
         .map_err(|e| RigError::Run(SimulationError::Controller(e)))?;
     run_damper_rig(signals, stroke.dt_s, controller.damper, law_controller).map_err(RigError::Run)

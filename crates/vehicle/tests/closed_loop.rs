@@ -141,13 +141,7 @@ fn damper_rig_mcap_log_reads_back_every_sample_bit_for_bit() {
     let dt = 1e-3;
     let x: Vec<f64> = (0..800).map(|k| 0.01 * (12.566 * k as f64 * dt).sin()).collect();
     let vm = velocity_amplitude_of_record(&x, dt);
-    let signals = RigSignals {
-        displacement: &x,
-        velocity_amplitude: &vm,
-        body_velocity: None,
-        body_acceleration: None,
-        bogie_velocity: None,
-    };
+    let signals = RigSignals::stroke(&x, &vm);
     let Some(Suspension::Mr { controller, .. }) = Suspension::preset("clipped-nsv") else {
         panic!("clipped-nsv is an MR preset")
     };

@@ -30,7 +30,19 @@ pub struct RigSignals<'a> {
     pub bogie_velocity: Option<&'a [f64]>,
 }
 
-impl RigSignals<'_> {
+impl<'a> RigSignals<'a> {
+    /// A stroke alone: the displacement (m) and the velocity amplitude the damper model sees
+    /// (m/s), no absolute signal recorded.
+    pub fn stroke(displacement: &'a [f64], velocity_amplitude: &'a [f64]) -> Self {
+        Self {
+            displacement,
+            velocity_amplitude,
+            body_velocity: None,
+            body_acceleration: None,
+            bogie_velocity: None,
+        }
+    }
+
     /// Checks that the record is non-empty, every present signal has the displacement's length
     /// and every value is finite (`vm` also ≥ 0); errors name the signal.
     pub fn validate(&self) -> Result<(), SimulationError> {
@@ -290,13 +302,7 @@ mod tests {
             law: LawConfig::PassiveOn(PassiveOnGains { current: 1.2 }),
             ..Default::default()
         };
-        let signals = RigSignals {
-            displacement: &x,
-            velocity_amplitude: &vm,
-            body_velocity: None,
-            body_acceleration: None,
-            bogie_velocity: None,
-        };
+        let signals = RigSignals::stroke(&x, &vm);
         let params = VepParams::default();
         let forces =
             run_damper_rig(signals, dt, params, Controller::<f64, 1>::new(config).unwrap())
@@ -332,13 +338,7 @@ mod tests {
     fn bad_records_are_refused_naming_the_signal() {
         let x = [0.0, 1e-3, f64::NAN];
         let short = [0.1, 0.1];
-        let signals = RigSignals {
-            displacement: &x,
-            velocity_amplitude: &short,
-            body_velocity: None,
-            body_acceleration: None,
-            bogie_velocity: None,
-        };
+        let signals = RigSignals::stroke(&x, &short);
         let error = signals.validate().unwrap_err().to_string();
         assert!(error.contains("displacement"), "{error}");
         let vm = [0.1, -1.0, 0.1];
