@@ -44,10 +44,10 @@ fn simulation_error(error: SimulationError) -> CliError {
 pub fn simulate_command(args: SimulateArgs) -> Result<(), CliError> {
     let mut config = args.options.config()?;
     let name = args.suspension.clone().unwrap_or_else(|| "configured".into());
-    if let Some(name) = &args.suspension {
-        if let Some(suspension) = args.options.suspensions(std::slice::from_ref(name))?.pop() {
-            config.suspension = suspension;
-        }
+    if let Some(name) = &args.suspension
+        && let Some(suspension) = args.options.suspensions(std::slice::from_ref(name))?.pop()
+    {
+        config.suspension = suspension;
     }
     eprintln!(
         "mrtrain simulate: {name} at {:.0} km/h for {} s, {}",
