@@ -199,13 +199,6 @@ pub struct VehicleRows<'s, S> {
     stop: &'s dyn Fn() -> bool,
 }
 
-impl<S: RowSink> VehicleRows<'static, S> {
-    /// Rows into `sink`, never stopped.
-    pub fn new(sink: S) -> Self {
-        Self { row: [0.0; WIDTH], sink, stop: &|| false }
-    }
-}
-
 impl<'s, S: RowSink> VehicleRows<'s, S> {
     /// Rows into `sink`; the run stops when `stop()` says so.
     pub fn stoppable(sink: S, stop: &'s dyn Fn() -> bool) -> Self {
