@@ -16,7 +16,9 @@ fn rig(c: &mut Criterion) {
     let mut group = c.benchmark_group("rig");
     group.sample_size(10).measurement_time(Duration::from_secs(20));
     group.bench_function("grid_48_cells_30s_2_threads", |b| {
-        b.iter(|| black_box(rig_grid(&base, &speeds, &currents, 1.0, 2).unwrap()))
+        b.iter(|| {
+            black_box(rig_grid(&base, &speeds, &currents, 1.0, 2, &|| false, |_| {}).unwrap())
+        })
     });
     group.finish();
 }

@@ -96,7 +96,7 @@ pub fn rig(args: RigArgs) -> Result<(), CliError> {
         return Err(CliError::input(format!("--currents {}: each in [0, 2] A", args.currents)));
     }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let grid = rig_grid(&config, &speeds, &currents, args.force_scale, threads)
+    let grid = rig_grid(&config, &speeds, &currents, args.force_scale, threads, &|| false, |_| {})
         .map_err(|e| CliError::input(e.to_string()))?;
     if let Some(path) = &args.csv {
         write_rig_csv(&grid, path).map_err(|e| CliError::run(e.to_string()))?;

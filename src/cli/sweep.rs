@@ -49,7 +49,7 @@ pub fn sweep(args: SweepArgs) -> Result<(), CliError> {
         eprintln!("mrtrain sweep: {} runs on {threads} thread(s)", runs.len());
     }
     let progress = Progress::new(Some(runs.len() as u64), "runs", args.quiet);
-    let rows = execute(&runs, threads, |i| {
+    let rows = execute(&runs, threads, &|| false, |i| {
         let c = &runs[i].columns;
         progress.step(&format!("run {i} done ({} at {} km/h)", c.suspension, c.speed_kmh));
     })

@@ -134,7 +134,7 @@ pub fn tune(args: TuneArgs) -> Result<(), CliError> {
     let evaluations = Progress::new(None, "evaluations", args.quiet);
     let sweep = std::sync::OnceLock::new();
     let report = study
-        .run_with(|step| match step {
+        .run_with(&|| false, |step| match step {
             TuneProgress::Evaluation { count, best } => {
                 evaluations.step(&format!("evaluation {count}: best {best:.4}"));
             }

@@ -167,7 +167,7 @@ impl Comparison {
                 configs.push((label.clone(), seed, config));
             }
         }
-        let outcomes = run_all(configs.len(), threads, |i| {
+        let outcomes = run_all(configs.len(), threads, &|| false, |i| {
             let (label, seed, config) = &configs[i];
             let outcome = if keep_records {
                 simulate(config).map(|r| (r.summary.clone(), Some(r)))?

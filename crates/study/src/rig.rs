@@ -20,7 +20,7 @@ use vehicle::contact::ContactModel;
 use vehicle::lateral::dof;
 use vehicle::signal::rms;
 use vehicle::simulation::{
-    SimulationConfig, SimulationError, Suspension, simulate_on_track, track_for,
+    SimulationConfig, SimulationError, Suspension, simulate_on_track_until, track_for,
 };
 
 use crate::batch::run_all;
@@ -58,14 +58,17 @@ pub struct RigGrid {
 
 /// Runs the grid on `threads` threads: `base` with contact forced to creep, its damper scaled by
 /// `force_scale` (> 0; 1 = type C) and the suspension replaced by passive-on MR dampers at each
-/// current (A) of `currents`, at each speed (m/s) of `speeds`. The first failing run's error is
-/// returned.
+/// current (A) of `currents`, at each speed (m/s) of `speeds`. `done(k)` is called as cell `k`
+/// finishes (progress). The first failing run's error is returned; once `stop()` says so, the
+/// cells are stopped and the error is [`SimulationError::Interrupted`] ([`run_all`]).
 pub fn rig_grid(
     base: &SimulationConfig,
     speeds: &[f64],
     currents: &[f64],
     force_scale: f64,
     threads: usize,
+    stop: &(dyn Fn() -> bool + Sync),
+    done: impl Fn(usize) + Sync,
 ) -> Result<RigGrid, SimulationError> {
     if !(force_scale.is_finite() && force_scale > 0.0) {
         return Err(SimulationError::Invalid(FieldError::new(
@@ -91,16 +94,18 @@ pub fn rig_grid(
     };
     // The track of a speed is the same for every current (it depends on the track config and
     // the distance run): generated once per speed, not once per cell.
-    let tracks = run_all(speeds.len(), threads, |s| track_for(&cell_config(speeds[s], 0.0)))
+    let tracks = run_all(speeds.len(), threads, stop, |s| track_for(&cell_config(speeds[s], 0.0)))
         .into_iter()
         .map(|track| track.map(|timed| timed.value))
         .collect::<Result<Vec<_>, _>>()?;
     let count = speeds.len() * currents.len();
-    let results = run_all(count, threads, |k| {
+    let results = run_all(count, threads, stop, |k| {
         let (s, current) = (k / currents.len(), currents[k % currents.len()]);
         let (speed, track) = (speeds[s], &tracks[s]);
         let config = cell_config(speed, current);
-        let result = simulate_on_track(&config, track)?;
+        let result = simulate_on_track_until(&config, track, stop);
+        done(k);
+        let result = result?;
         let fs = 1.0 / config.dt_s;
         let record = &result.record;
         let body = WeightingFilter::new(Weighting::Wd, fs)
@@ -152,7 +157,7 @@ mod tests {
         let base = SimulationConfig { duration_s: 6.0, ..Default::default() };
         let speeds = [120.0 / 3.6, 160.0 / 3.6];
         let currents = [0.0, 2.0];
-        let grid = rig_grid(&base, &speeds, &currents, 1.0, 2).unwrap();
+        let grid = rig_grid(&base, &speeds, &currents, 1.0, 2, &|| false, |_| {}).unwrap();
         assert_eq!(grid.cells.len(), 4);
         for (k, cell) in grid.cells.iter().enumerate() {
             assert_eq!(cell.speed_m_s, speeds[k / 2]);
@@ -166,6 +171,33 @@ mod tests {
             assert!(row.iter().all(|c| c.n_y.unwrap() >= row[best].n_y.unwrap()));
         }
         assert_ne!(grid.cells[0].body_wd_rms, grid.cells[1].body_wd_rms);
-        assert!(rig_grid(&base, &speeds, &currents, 0.0, 1).is_err());
+        assert!(rig_grid(&base, &speeds, &currents, 0.0, 1, &|| false, |_| {}).is_err());
+    }
+
+    /// Told to stop after a few asks, a grid of 60 s cells (each asked about 235 times when it
+    /// runs to its end) ends interrupted within a few asks per cell: the two cells under way
+    /// stop, the others never start. A stop from the start runs no cell.
+    #[test]
+    fn a_stop_ends_the_grid_interrupted() {
+        use crate::batch::testing::StopAfter;
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let base = SimulationConfig { duration_s: 60.0, ..Default::default() };
+        let (speeds, currents) = ([120.0 / 3.6, 160.0 / 3.6], [0.0, 1.0, 2.0]);
+        let stop = StopAfter::new(10);
+        let done = AtomicUsize::new(0);
+        let error = rig_grid(&base, &speeds, &currents, 1.0, 2, &|| stop.stop(), |_| {
+            done.fetch_add(1, Ordering::Relaxed);
+        })
+        .unwrap_err();
+        assert!(matches!(error, SimulationError::Interrupted { .. }), "{error}");
+        assert!(stop.asks() <= 10 + 2 * (speeds.len() + 6), "{} asks", stop.asks());
+        assert!(done.into_inner() <= 2, "only the cells under way end");
+        let done = AtomicUsize::new(0);
+        let error = rig_grid(&base, &speeds, &currents, 1.0, 2, &|| true, |_| {
+            done.fetch_add(1, Ordering::Relaxed);
+        })
+        .unwrap_err();
+        assert!(matches!(error, SimulationError::Interrupted { time_s } if time_s == 0.0));
+        assert_eq!(done.into_inner(), 0);
     }
 }

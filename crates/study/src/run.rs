@@ -4,7 +4,9 @@
 
 use std::sync::Arc;
 
-use vehicle::simulation::{SimulationConfig, SimulationError, SimulationResult};
+use vehicle::simulation::{
+    SimulationConfig, SimulationError, SimulationResult, simulate_on_track_until, simulate_until,
+};
 use vehicle::track::Track;
 
 /// A run: its configuration and the rails given apart from it, if any.
@@ -22,22 +24,17 @@ impl Run {
         self.config.validate().map(|_| ())
     }
 
-    /// Runs it (on the given rails if any, else on the configured track), stopped with [`SimulationError::Interrupted`] as soon as `stop()` says
-    /// so (it is asked every few hundred steps, e.g. whether the user pressed Ctrl-C).
+    /// Runs it (on the given rails if any, else on the configured track), stopped with
+    /// [`SimulationError::Interrupted`] as soon as `stop()` says so (it is asked every few
+    /// hundred steps, e.g. whether the user pressed Ctrl-C).
     pub fn simulate_until(
         &self,
         stop: &dyn Fn() -> bool,
     ) -> Result<SimulationResult, SimulationError> {
-        let run = self.config.validated()?;
-        let generated;
-        let track = match &self.rails {
-            Some(track) => track.as_ref(),
-            None => {
-                generated = run.track()?;
-                &generated
-            }
-        };
-        run.simulate_until(run.build(track)?, stop)
+        match &self.rails {
+            Some(track) => simulate_on_track_until(&self.config, track, stop),
+            None => simulate_until(&self.config, stop),
+        }
     }
 }
 

@@ -22,7 +22,9 @@ use controller::{LawConfig, PassiveOnGains};
 use ride_comfort::{Weighting, window_rms};
 use serde::{Deserialize, Serialize};
 use vehicle::contact::ContactModel;
-use vehicle::simulation::{SimulationConfig, SimulationError, SimulationResult, Suspension};
+use vehicle::simulation::{
+    SimulationConfig, SimulationError, SimulationResult, Suspension, simulate_until,
+};
 use vehicle::track::TrackConfig;
 
 use crate::batch::{Timed, run_all};
@@ -478,15 +480,17 @@ impl Measures {
 
 /// Every run of `configs` on up to `threads` threads, measured by `measure`, in the order of
 /// `configs`; `done(index)` is called as each run finishes (progress). A failed run is an error
-/// in its slot (the other runs still run).
+/// in its slot (the other runs still run). Once `stop()` says so, the runs under way stop and
+/// the others do not start: their slots hold [`SimulationError::Interrupted`] ([`run_all`]).
 pub fn outcomes<M: Send>(
     configs: &[&SimulationConfig],
     threads: usize,
+    stop: &(dyn Fn() -> bool + Sync),
     measure: impl Fn(&SimulationResult) -> Result<M, SimulationError> + Sync,
     done: impl Fn(usize) + Sync,
 ) -> Vec<Result<Timed<M>, SimulationError>> {
-    run_all(configs.len(), threads, |i| {
-        let outcome = vehicle::simulation::simulate(configs[i]).and_then(|r| measure(&r));
+    run_all(configs.len(), threads, stop, |i| {
+        let outcome = simulate_until(configs[i], stop).and_then(|r| measure(&r));
         done(i);
         outcome
     })
@@ -503,14 +507,16 @@ pub struct Row<M = Measures> {
     pub wall_time_s: f64,
 }
 
-/// [`outcomes`] with [`Measures`]: the table's rows, or the first failed run's error naming it.
+/// [`outcomes`] with [`Measures`]: the table's rows, or the first failed run's error naming it
+/// (once `stop()` says so, a [`SweepError::Run`] with [`SimulationError::Interrupted`]).
 pub fn execute(
     runs: &[SweepRun],
     threads: usize,
+    stop: &(dyn Fn() -> bool + Sync),
     done: impl Fn(usize) + Sync,
 ) -> Result<Vec<Row>, SweepError> {
     let configs: Vec<&SimulationConfig> = runs.iter().map(|r| &r.config).collect();
-    outcomes(&configs, threads, |r| Ok(Measures::of(r)), done)
+    outcomes(&configs, threads, stop, |r| Ok(Measures::of(r)), done)
         .into_iter()
         .zip(runs)
         .map(|(outcome, run)| match outcome {
@@ -775,10 +781,10 @@ mod tests {
             runs: vec![],
         };
         let runs = sweep.runs().unwrap();
-        let whole = execute(&runs, 2, |_| {}).unwrap();
+        let whole = execute(&runs, 2, &|| false, |_| {}).unwrap();
         let (first, second) = runs.split_at(1);
-        let mut split = execute(first, 1, |_| {}).unwrap();
-        split.extend(execute(second, 3, |_| {}).unwrap());
+        let mut split = execute(first, 1, &|| false, |_| {}).unwrap();
+        split.extend(execute(second, 3, &|| false, |_| {}).unwrap());
         for (a, b) in whole.iter().zip(&split) {
             assert_eq!((&a.columns, &a.measures), (&b.columns, &b.measures));
         }
@@ -801,7 +807,7 @@ mod tests {
             assert!(row.measures.peak_force_n >= row.measures.damper_force_rms_n);
         }
         let counted = std::sync::atomic::AtomicUsize::new(0);
-        execute(&runs[..1], 1, |_| {
+        execute(&runs[..1], 1, &|| false, |_| {
             counted.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         })
         .unwrap();
@@ -823,9 +829,10 @@ mod tests {
             }),
             runs: vec![],
         };
-        let rows = execute(&sweep.runs().unwrap(), 2, |_| {}).unwrap();
+        let rows = execute(&sweep.runs().unwrap(), 2, &|| false, |_| {}).unwrap();
         let speeds_m_s = speeds.map(|v| v / 3.6);
-        let grid = crate::rig::rig_grid(&base, &speeds_m_s, &currents, 1.0, 2).unwrap();
+        let grid =
+            crate::rig::rig_grid(&base, &speeds_m_s, &currents, 1.0, 2, &|| false, |_| {}).unwrap();
         for (row, cell) in rows.iter().zip(&grid.cells) {
             assert_eq!(
                 (row.columns.speed_m_s, row.columns.current_a),
@@ -835,6 +842,35 @@ mod tests {
             assert_eq!(Some(a.max(b)), cell.n_y);
             assert_eq!(row.measures.stable, cell.stable);
         }
+    }
+
+    /// Told to stop after a few asks, a sweep of four 60 s runs (each asked about 235 times when
+    /// it runs to its end) ends with an interrupted run's error within a few asks per run; a
+    /// stop from the start runs nothing (no run reports done).
+    #[test]
+    fn a_stop_ends_the_sweep_interrupted() {
+        use crate::batch::testing::StopAfter;
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let sweep = Sweep {
+            base: Some(SimulationConfig { duration_s: 60.0, ..SimulationConfig::default() }),
+            grid: Some(Grid { seeds: vec![1, 2, 3, 4], ..Grid::default() }),
+            runs: vec![],
+        };
+        let runs = sweep.runs().unwrap();
+        let interrupted = |error: SweepError| {
+            matches!(error, SweepError::Run { error: SimulationError::Interrupted { .. }, .. })
+        };
+        let stop = StopAfter::new(6);
+        let error = execute(&runs, 2, &|| stop.stop(), |_| {}).unwrap_err();
+        assert!(stop.asks() <= 6 + 2 * runs.len(), "{} asks", stop.asks());
+        assert!(interrupted(error));
+        let done = AtomicUsize::new(0);
+        let error = execute(&runs, 2, &|| true, |_| {
+            done.fetch_add(1, Ordering::Relaxed);
+        })
+        .unwrap_err();
+        assert!(interrupted(error));
+        assert_eq!(done.into_inner(), 0);
     }
 
     #[test]

@@ -25,6 +25,7 @@ use controller::{
     NsvGains, SkyhookGains,
 };
 
+use crate::batch::Timed;
 use crate::comparison::mean_sd;
 use crate::names::NameError;
 use crate::sweep::{GainGrid, Measures, outcomes};
@@ -106,6 +107,8 @@ pub enum TuneError {
     Reference(SimulationError),
     /// The optimiser failed.
     Optimiser(String),
+    /// A run was told to stop (the user's Ctrl-C): the tuning has no result.
+    Interrupted,
 }
 
 impl std::fmt::Display for TuneError {
@@ -114,6 +117,7 @@ impl std::fmt::Display for TuneError {
             Self::Invalid(e) => write!(f, "tune: {e}"),
             Self::Reference(e) => write!(f, "passive reference run: {e}"),
             Self::Optimiser(e) => write!(f, "optimiser: {e}"),
+            Self::Interrupted => write!(f, "tune: interrupted (the runs were told to stop)"),
         }
     }
 }
@@ -139,15 +143,28 @@ struct Problem<'a, F> {
     objective: F,
     bounds: &'a [Bound],
     history: Mutex<Vec<Evaluation>>,
+    /// The objective's error, once it returned one.
+    failed: Mutex<Option<TuneError>>,
 }
 
-impl<F: Fn(&[f64]) -> f64> CostFunction for Problem<'_, F> {
+impl<F: Fn(&[f64]) -> Result<f64, TuneError>> CostFunction for Problem<'_, F> {
     type Param = Vec<f64>;
     type Output = f64;
 
+    /// After the objective failed, the search runs out without evaluating it again (argmin's
+    /// Nelder–Mead cannot end on an error while it builds its first simplex: it unwraps).
     fn cost(&self, u: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+        if self.failed.lock().unwrap_or_else(|e| e.into_inner()).is_some() {
+            return Ok(finite(f64::NAN));
+        }
         let x: Vec<f64> = self.bounds.iter().zip(u).map(|(b, u)| b.to_bounded(*u)).collect();
-        let value = finite((self.objective)(&x));
+        let value = match (self.objective)(&x) {
+            Ok(value) => finite(value),
+            Err(error) => {
+                *self.failed.lock().unwrap_or_else(|e| e.into_inner()) = Some(error);
+                return Ok(finite(f64::NAN));
+            }
+        };
         let mut history = self.history.lock().unwrap_or_else(|e| e.into_inner());
         let best = history.last().map_or(value, |e: &Evaluation| e.best.min(value));
         let index = history.len();
@@ -157,9 +174,11 @@ impl<F: Fn(&[f64]) -> f64> CostFunction for Problem<'_, F> {
 }
 
 /// Minimises `objective` over the box `bounds` from `start` with Nelder–Mead in the transformed
-/// coordinates (module docs). Deterministic.
+/// coordinates (module docs). Deterministic. The first error the objective returns (e.g.
+/// [`TuneError::Interrupted`]) ends the search: it is the result, and the objective is not
+/// called again.
 pub fn minimise(
-    objective: impl Fn(&[f64]) -> f64,
+    objective: impl Fn(&[f64]) -> Result<f64, TuneError>,
     start: &[f64],
     bounds: &[Bound],
     options: &SearchOptions,
@@ -187,17 +206,20 @@ pub fn minimise(
     let solver = NelderMead::new(simplex)
         .with_sd_tolerance(options.tolerance)
         .map_err(|e| TuneError::Optimiser(e.to_string()))?;
-    let problem = Problem { objective, bounds, history: Mutex::new(Vec::new()) };
+    let problem =
+        Problem { objective, bounds, history: Mutex::new(Vec::new()), failed: Mutex::new(None) };
     let result = Executor::new(problem, solver)
         .configure(|state| state.max_iters(options.max_iterations))
         .run()
         .map_err(|e| TuneError::Optimiser(e.to_string()))?;
     let iterations = result.state().get_iter();
-    let history = result
-        .problem
-        .problem
-        .map(|p| p.history.into_inner().unwrap_or_else(|e| e.into_inner()))
-        .unwrap_or_default();
+    let Some(problem) = result.problem.problem else {
+        return Err(TuneError::Optimiser("the problem was not handed back".into()));
+    };
+    if let Some(error) = problem.failed.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        return Err(error);
+    }
+    let history = problem.history.into_inner().unwrap_or_else(|e| e.into_inner());
     let best = history
         .iter()
         .min_by(|a, b| a.value.total_cmp(&b.value))
@@ -567,6 +589,17 @@ fn measure(result: &SimulationResult) -> Result<RunMeasures, SimulationError> {
     })
 }
 
+/// The runs' measures, or [`TuneError::Interrupted`] when one of them was told to stop (an
+/// evaluation with a stopped run has no assessment).
+fn unless_interrupted(
+    runs: Vec<Result<Timed<RunMeasures>, SimulationError>>,
+) -> Result<Vec<Result<RunMeasures, SimulationError>>, TuneError> {
+    if runs.iter().any(|r| matches!(r, Err(SimulationError::Interrupted { .. }))) {
+        return Err(TuneError::Interrupted);
+    }
+    Ok(runs.into_iter().map(|r| r.map(|t| t.value)).collect())
+}
+
 /// The result of [`TuneStudy::run`].
 #[derive(Clone, Debug, Serialize)]
 pub struct TuneReport {
@@ -651,13 +684,14 @@ impl TuneStudy {
         configs
     }
 
-    fn run_measures(&self, suspension: &Suspension) -> Vec<Result<RunMeasures, SimulationError>> {
+    fn run_measures(
+        &self,
+        suspension: &Suspension,
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Result<Vec<Result<RunMeasures, SimulationError>>, TuneError> {
         let configs = self.configs(suspension);
         let configs: Vec<&SimulationConfig> = configs.iter().collect();
-        outcomes(&configs, self.threads, measure, |_| {})
-            .into_iter()
-            .map(|r| r.map(|t| t.value))
-            .collect()
+        unless_interrupted(outcomes(&configs, self.threads, stop, measure, |_| {}))
     }
 
     /// The suspension of gains `x`; `None` when the law cannot be built (an LQG design that
@@ -672,6 +706,7 @@ impl TuneStudy {
     fn pareto_sweep(
         &self,
         reference: &[RunMeasures],
+        stop: &(dyn Fn() -> bool + Sync),
         progress: &(impl Fn(TuneProgress) + Sync),
     ) -> Result<Vec<(Vec<f64>, Assessment)>, TuneError> {
         if self.pareto_points == 0 {
@@ -685,11 +720,9 @@ impl TuneStudy {
             suspensions.iter().flatten().flat_map(|s| self.configs(s)).collect();
         let refs: Vec<&SimulationConfig> = configs.iter().collect();
         let total = refs.len();
-        let runs: Vec<Result<RunMeasures, SimulationError>> =
-            outcomes(&refs, self.threads, measure, |_| progress(TuneProgress::ParetoRun { total }))
-                .into_iter()
-                .map(|r| r.map(|t| t.value))
-                .collect();
+        let runs = unless_interrupted(outcomes(&refs, self.threads, stop, measure, |_| {
+            progress(TuneProgress::ParetoRun { total })
+        }))?;
         // A point whose law could not be built has no runs (and is assessed as failed).
         let mut chunks = runs.chunks(reference.len());
         Ok(points
@@ -703,12 +736,17 @@ impl TuneStudy {
             .collect())
     }
 
-    fn assess(&self, reference: &[RunMeasures], x: &[f64]) -> Assessment {
+    fn assess(
+        &self,
+        reference: &[RunMeasures],
+        x: &[f64],
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Result<Assessment, TuneError> {
         let runs = match self.suspension(x) {
-            Some(suspension) => self.run_measures(&suspension),
+            Some(suspension) => self.run_measures(&suspension, stop)?,
             None => Vec::new(),
         };
-        self.assess_runs(reference, &runs)
+        Ok(self.assess_runs(reference, &runs))
     }
 
     /// The assessment of one set of gains from its runs (in the order of the reference's).
@@ -782,18 +820,21 @@ impl TuneStudy {
     /// Runs the passive references once, then the simplex search from the preset's gains, then
     /// the Pareto sweep over the gains' bounds.
     pub fn run(&self) -> Result<TuneReport, TuneError> {
-        self.run_with(|_| {})
+        self.run_with(&|| false, |_| {})
     }
 
     /// [`TuneStudy::run`], calling `progress` after every evaluation and every run of the
-    /// Pareto sweep (e.g. for a progress bar; from the sweep's threads).
+    /// Pareto sweep (e.g. for a progress bar; from the sweep's threads). Once `stop()` says so
+    /// (asked before and during every run, e.g. whether the user pressed Ctrl-C), the runs stop
+    /// and the tuning ends with [`TuneError::Interrupted`].
     pub fn run_with(
         &self,
+        stop: &(dyn Fn() -> bool + Sync),
         progress: impl Fn(TuneProgress) + Sync,
     ) -> Result<TuneReport, TuneError> {
         self.validate()?;
         let reference = self
-            .run_measures(&Suspension::Hydraulic {})
+            .run_measures(&Suspension::Hydraulic {}, stop)?
             .into_iter()
             .collect::<Result<Vec<_>, _>>()
             .map_err(TuneError::Reference)?;
@@ -801,25 +842,25 @@ impl TuneStudy {
         let start_gains = self.law.start();
         let assessed = Mutex::new(Vec::<(Vec<f64>, Assessment)>::new());
         let objective = |x: &[f64]| {
-            let assessment = self.assess(&reference, x);
+            let assessment = self.assess(&reference, x, stop)?;
             let mut assessed = assessed.lock().unwrap_or_else(|e| e.into_inner());
             assessed.push((x.to_vec(), assessment));
             let best =
                 assessed.iter().map(|(_, a)| finite(a.value())).fold(f64::INFINITY, f64::min);
             progress(TuneProgress::Evaluation { count: assessed.len(), best });
-            assessment.value()
+            Ok(assessment.value())
         };
         let minimum = minimise(objective, &start_gains, &bounds, &self.search)?;
         let assessed = assessed.into_inner().unwrap_or_else(|e| e.into_inner());
-        let swept = self.pareto_sweep(&reference, &progress)?;
+        let swept = self.pareto_sweep(&reference, stop, &progress)?;
         Ok(TuneReport {
             law: self.law,
             objective: self.objective,
             actuation: self.actuation,
             speeds_m_s: self.speeds_m_s.clone(),
             seeds: self.seeds.clone(),
-            start: self.assess(&reference, &start_gains),
-            best: self.assess(&reference, &minimum.x),
+            start: self.assess(&reference, &start_gains, stop)?,
+            best: self.assess(&reference, &minimum.x, stop)?,
             bounds,
             start_gains,
             best_gains: minimum.x,
@@ -936,7 +977,7 @@ mod tests {
             Bound { name: "y", lower: -2.0, upper: 2.0 },
         ];
         let options = SearchOptions { max_iterations: 2000, tolerance: 1e-14, initial_step: 0.1 };
-        let m = minimise(rosenbrock, &[-1.2, 1.0], &bounds, &options).unwrap();
+        let m = minimise(|x| Ok(rosenbrock(x)), &[-1.2, 1.0], &bounds, &options).unwrap();
         assert!((m.x[0] - 1.0).abs() < 1e-3 && (m.x[1] - 1.0).abs() < 1e-3, "{:?}", m.x);
         assert!(m.value < 1e-6, "{}", m.value);
         // the history's best is monotone and ends at the minimum
@@ -950,9 +991,31 @@ mod tests {
     fn a_bound_is_reachable_and_never_exceeded() {
         let bounds = [Bound { name: "x", lower: 0.0, upper: 2.0 }];
         let options = SearchOptions { max_iterations: 200, tolerance: 1e-12, initial_step: 0.25 };
-        let m = minimise(|x| (x[0] - 3.0).powi(2), &[0.5], &bounds, &options).unwrap();
+        let m = minimise(|x| Ok((x[0] - 3.0).powi(2)), &[0.5], &bounds, &options).unwrap();
         assert!((m.x[0] - 2.0).abs() < 1e-4, "{:?}", m.x);
         assert!(m.history.iter().all(|e| (0.0..=2.0).contains(&e.x[0])));
+    }
+
+    /// The objective's first error is the search's result, also while the first simplex is
+    /// built, and the objective is not called after it.
+    #[test]
+    fn an_objective_error_ends_the_search() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let bounds = [
+            Bound { name: "x", lower: 0.0, upper: 2.0 },
+            Bound { name: "y", lower: 0.0, upper: 2.0 },
+        ];
+        let calls = AtomicUsize::new(0);
+        for fail_at in [1, 6] {
+            calls.store(0, Ordering::Relaxed);
+            let objective = |x: &[f64]| match calls.fetch_add(1, Ordering::Relaxed) + 1 {
+                n if n == fail_at => Err(TuneError::Interrupted),
+                _ => Ok(x[0] * x[0] + x[1]),
+            };
+            let error = minimise(objective, &[1.0, 1.0], &bounds, &SearchOptions::default());
+            assert!(matches!(error, Err(TuneError::Interrupted)), "{fail_at}: {error:?}");
+            assert_eq!(calls.load(Ordering::Relaxed), fail_at);
+        }
     }
 
     /// The front of a known set: the points of the staircase survive, the dominated ones and
@@ -976,6 +1039,46 @@ mod tests {
         assert_eq!(pareto_front(&line).len(), 11);
     }
 
+    /// A stop that says so once the first evaluation is reported ends the tuning with
+    /// `Interrupted` and no further evaluation or Pareto run; a stop from the start runs not
+    /// even the passive references (nothing is reported).
+    #[test]
+    fn a_stop_ends_the_tuning_interrupted() {
+        use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+        let study = TuneStudy {
+            base: SimulationConfig { duration_s: 6.0, ..SimulationConfig::default() },
+            law: TunedLaw::Skyhook,
+            objective: Objective::Nmv,
+            actuation: Actuation::Mr,
+            speeds_m_s: vec![300.0 / 3.6],
+            seeds: vec![1],
+            max_force_n: None,
+            max_stroke_m: None,
+            search: SearchOptions { max_iterations: 5, ..SearchOptions::default() },
+            pareto_points: 3,
+            threads: 1,
+        };
+        let (told, evaluations, pareto_runs) =
+            (AtomicBool::new(false), AtomicUsize::new(0), AtomicUsize::new(0));
+        let count = |step: TuneProgress| {
+            let counter = match step {
+                TuneProgress::Evaluation { .. } => &evaluations,
+                TuneProgress::ParetoRun { .. } => &pareto_runs,
+            };
+            counter.fetch_add(1, Ordering::Relaxed);
+            told.store(true, Ordering::Relaxed);
+        };
+        let error = study.run_with(&|| told.load(Ordering::Relaxed), count).unwrap_err();
+        assert!(matches!(error, TuneError::Interrupted), "{error}");
+        assert_eq!(
+            (evaluations.load(Ordering::Relaxed), pareto_runs.load(Ordering::Relaxed)),
+            (1, 0)
+        );
+        let error = study.run_with(&|| true, count).unwrap_err();
+        assert!(matches!(error, TuneError::Interrupted), "{error}");
+        assert_eq!((evaluations.into_inner(), pareto_runs.into_inner()), (1, 0));
+    }
+
     #[test]
     fn names_parse_and_bad_input_is_named() {
         for name in TunedLaw::NAMES {
@@ -996,7 +1099,7 @@ mod tests {
             "lqr".parse::<TunedLaw>().unwrap_err().to_string().starts_with("unknown tuned law")
         );
         let bounds = [Bound { name: "x", lower: 1.0, upper: 0.0 }];
-        let error = minimise(|x| x[0], &[0.5], &bounds, &SearchOptions::default()).unwrap_err();
+        let error = minimise(|x| Ok(x[0]), &[0.5], &bounds, &SearchOptions::default()).unwrap_err();
         assert!(error.to_string().contains("bounds.upper"), "{error}");
     }
 }

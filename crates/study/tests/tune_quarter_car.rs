@@ -36,7 +36,7 @@ fn tuned_skyhook_gain_matches_a_dense_scan() {
     let (best_c, best_rms) = scan.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1)).expect("scan");
     let bounds = [Bound { name: "damping", lower, upper }];
     let options = SearchOptions { max_iterations: 100, tolerance: 1e-9, initial_step: 0.25 };
-    let tuned = minimise(|x| sprung_rms(x[0]), &[50e3], &bounds, &options).unwrap();
+    let tuned = minimise(|x| Ok(sprung_rms(x[0])), &[50e3], &bounds, &options).unwrap();
     eprintln!(
         "scan: c = {best_c} N·s/m, rms {best_rms}; tuned: c = {}, rms {} after {} evaluations",
         tuned.x[0],

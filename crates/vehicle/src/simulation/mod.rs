@@ -32,8 +32,8 @@ pub use plant::{DamperForces, DamperMotion, IdealLaw, Plant};
 pub use quarter_car::{QuarterCarResult, QuarterCarSimulation, simulate_quarter_car};
 pub use record::{Column, Record, RowSink, WIDTH};
 pub use run::{
-    SimulationResult, ValidRun, VehicleLoop, simulate, simulate_on_track, simulate_with_controller,
-    track_for,
+    SimulationResult, ValidRun, VehicleLoop, simulate, simulate_on_track, simulate_on_track_until,
+    simulate_until, simulate_with_controller, track_for,
 };
 pub use summary::{BogieCriterion, FloorComfort, Summary, SummaryRows};
 pub use vehicle_plant::{VehiclePlant, VehicleRows};

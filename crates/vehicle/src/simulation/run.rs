@@ -247,9 +247,18 @@ impl ValidRun<'_> {
 /// Runs `config`: builds the track it names (random tracks are generated from the seed) and
 /// simulates.
 pub fn simulate(config: &SimulationConfig) -> Result<SimulationResult, SimulationError> {
+    simulate_until(config, &|| false)
+}
+
+/// [`simulate`], stopped with [`SimulationError::Interrupted`] as soon as `stop()` says so (it
+/// is asked every few hundred steps, e.g. whether the user pressed Ctrl-C).
+pub fn simulate_until(
+    config: &SimulationConfig,
+    stop: &dyn Fn() -> bool,
+) -> Result<SimulationResult, SimulationError> {
     let run = config.validated()?;
     let track = run.track()?;
-    run.simulate(run.build(&track)?)
+    run.simulate_until(run.build(&track)?, stop)
 }
 
 /// The track `config.track` names, over the length the run needs (`V·T` plus the vehicle).
@@ -262,8 +271,18 @@ pub fn simulate_on_track(
     config: &SimulationConfig,
     track: &Track,
 ) -> Result<SimulationResult, SimulationError> {
+    simulate_on_track_until(config, track, &|| false)
+}
+
+/// [`simulate_on_track`], stopped with [`SimulationError::Interrupted`] as soon as `stop()`
+/// says so (asked every few hundred steps).
+pub fn simulate_on_track_until(
+    config: &SimulationConfig,
+    track: &Track,
+    stop: &dyn Fn() -> bool,
+) -> Result<SimulationResult, SimulationError> {
     let run = config.validated()?;
-    run.simulate(run.build(track)?)
+    run.simulate_until(run.build(track)?, stop)
 }
 
 /// Runs `config` on `track` with MR dampers commanded by `controller` (see
