@@ -98,12 +98,12 @@ def main() -> None:
     runs = len(seeds) * len(SUSPENSIONS)
     print(f"\n2. batch of {runs} runs of 30 s ({len(SUSPENSIONS)} suspensions × {len(seeds)} seeds)")
     started = time.perf_counter()
-    sequential = mrtrain.compare(SUSPENSIONS, seeds=seeds, threads=1)
+    sequential = mrtrain.compare(SUSPENSIONS, seeds=seeds, threads=1, progress=False)
     one = time.perf_counter() - started
     print(f"   mrtrain.compare, 1 thread:  {one:.2f} s ({one / runs * 1e3:.0f} ms per run)")
 
     started = time.perf_counter()
-    parallel = mrtrain.compare(SUSPENSIONS, seeds=seeds)
+    parallel = mrtrain.compare(SUSPENSIONS, seeds=seeds, progress=False)
     many = time.perf_counter() - started
     assert [r["summary"] for r in parallel] == [r["summary"] for r in sequential]
     print(f"   mrtrain.compare, {cores} threads: {many:.2f} s, speed-up {one / many:.2f}× "
@@ -128,7 +128,7 @@ def main() -> None:
         return count[0] / (time.perf_counter() - started)
 
     alone = spin_while(lambda: time.sleep(1.0))
-    beside = spin_while(lambda: mrtrain.compare(SUSPENSIONS, seeds=seeds, threads=1))
+    beside = spin_while(lambda: mrtrain.compare(SUSPENSIONS, seeds=seeds, threads=1, progress=False))
     print(f"   a Python loop on another thread runs at {beside / alone:.0%} of its idle-machine "
           "speed during compare(threads=1) (the GIL is released)")
 

@@ -603,6 +603,7 @@ def compare(
     track: Optional[_Track] = None,
     config: Optional[_Config] = None,
     threads: Optional[int] = None,
+    progress: bool = True,
 ) -> List[dict[str, Any]]: ...
 def simulate_quarter_car(
     law: Optional[_Suspension] = None, config: Optional[_Config] = None, **overrides: Any
@@ -635,6 +636,7 @@ def rig(
     vehicle: str = "thesis",
     force_scale: float = 1.0,
     threads: Optional[int] = None,
+    progress: bool = True,
 ) -> Dict[str, Any]: ...
 def sweep_runs(description: Optional[_Config] = None) -> List[str]: ...
 def run_sweep(

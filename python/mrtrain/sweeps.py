@@ -47,7 +47,9 @@ def require(module: str, extra: str, what: str) -> ModuleType:
 
 
 class Progress:
-    """A tqdm bar on stderr, or nothing (``enabled=False``, for scripts)."""
+    """A tqdm bar on stderr, or nothing (``enabled=False``, for scripts): the bars of ``sweep``
+    and ``tune``, and of the extension's ``compare`` and ``rig`` (which open one and step it
+    from their worker threads)."""
 
     def __init__(self, enabled: bool, total: Optional[int], description: str, unit: str) -> None:
         self.bar: Any = None

@@ -5,6 +5,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
+use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 
 /// How often the calling thread looks for a pending signal: the most a Ctrl-C waits before the
@@ -45,4 +46,10 @@ pub fn interruptible<R: Send>(
         // The work's panic is the work's: carry it on (pyo3 turns it into PanicException).
         Err(panic) => std::panic::resume_unwind(panic),
     }
+}
+
+/// The `KeyboardInterrupt` a call raises when [`interruptible`] says its work was interrupted:
+/// `what` (the call) was stopped, its runs with it, and has no result.
+pub fn interrupted(what: &str) -> PyErr {
+    PyKeyboardInterrupt::new_err(format!("{what}: interrupted (Ctrl-C); its runs were stopped"))
 }

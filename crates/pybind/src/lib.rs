@@ -8,13 +8,15 @@
 //! One module per bound crate: [`damper`] (mr-model), [`comfort`] (ride-comfort),
 //! [`control`] (controller), [`vehicle`] (vehicle: quarter car and 15-DOF), [`stability`]
 //! (running stability and the roller-rig grid), [`sweep`] (study: sweeps and gain tuning).
-//! The conversions shared by all of them live in [`convert`].
+//! The conversions shared by all of them live in [`convert`]; Ctrl-C during a long call in
+//! [`interrupt`], progress from a batch's worker threads in [`progress`].
 
 pub mod comfort;
 pub mod control;
 pub mod convert;
 pub mod damper;
 pub mod interrupt;
+pub mod progress;
 pub mod signals;
 pub mod stability;
 pub mod sweep;

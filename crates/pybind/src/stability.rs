@@ -11,6 +11,9 @@ use vehicle::simulation::SimulationConfig;
 use vehicle::stability::LinearVehicle;
 use vehicle::track::TrackConfig;
 
+use crate::interrupt::{interrupted, interruptible};
+use crate::progress::Bar;
+
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
@@ -89,14 +92,16 @@ pub fn stability<'py>(
 /// The roller-rig grid of thesis chapter 3: passive-on MR dampers at each of `currents` (A) and
 /// each of `speeds_kmh`, creep contact, `duration_s` per cell on the random track of `spectrum`
 /// (`"german-low"`, `"german-high"`, `"chinese"`), the damper forces scaled by `force_scale`.
-/// Runs on `threads` threads (default: every core) with the GIL released.
+/// Runs on `threads` threads (default: every core) with the GIL released, with a tqdm bar of
+/// the cells on stderr unless `progress` is False; Ctrl-C stops the cells and raises
+/// `KeyboardInterrupt`.
 ///
 /// Returns a dict of NumPy arrays, speeds × currents: `n_y` (6·a_YP95 at the worse floor point,
 /// NaN without a 5 s window), `body_wd_rms` (m/s²), `bogie_p95_1s_rms` (m/s²), `stable` (EN 14363;
 /// False also where the run was too short to tell), and `best_current` (per speed the current of
 /// lowest `n_y`, A, NaN without comfort), with `speed_kmh` and `current_a`.
 #[pyfunction]
-#[pyo3(signature = (speeds_kmh, currents, *, spectrum=None, duration_s=30.0, vehicle="thesis", force_scale=1.0, threads=None))]
+#[pyo3(signature = (speeds_kmh, currents, *, spectrum=None, duration_s=30.0, vehicle="thesis", force_scale=1.0, threads=None, progress=true))]
 #[allow(clippy::too_many_arguments)]
 pub fn rig<'py>(
     py: Python<'py>,
@@ -107,6 +112,7 @@ pub fn rig<'py>(
     vehicle: &str,
     force_scale: f64,
     threads: Option<usize>,
+    progress: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let speeds = speeds_m_s(&speeds_kmh, "speeds_kmh")?;
     if currents.is_empty() || currents.iter().any(|i| !(i.is_finite() && *i >= 0.0)) {
@@ -124,9 +130,18 @@ pub fn rig<'py>(
     }
     config.validate().map_err(value_error)?;
     let threads = threads.unwrap_or_else(study::batch::default_threads).max(1);
-    let grid = py
-        .detach(|| rig_grid(&config, &speeds, &currents, force_scale, threads))
-        .map_err(value_error)?;
+    let bar = Bar::new(py, progress, speeds.len() * currents.len(), "rig", "cell")?;
+    let step = bar.step();
+    let (grid, stopped) = interruptible(py, |stop| {
+        rig_grid(&config, &speeds, &currents, force_scale, threads, stop, |_| step.call(()))
+    });
+    let failed = step.finish();
+    bar.close(py)?;
+    if stopped {
+        return Err(interrupted("rig"));
+    }
+    failed?;
+    let grid = grid.map_err(value_error)?;
     let (rows, columns) = (speeds.len(), currents.len());
     let table = |value: &dyn Fn(&RigCell) -> f64| -> Vec<Vec<f64>> {
         (0..rows)

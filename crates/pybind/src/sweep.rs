@@ -6,8 +6,6 @@
 //! both in one process; its Dask backend ships batches of the descriptions to workers, which
 //! call `run_sweep` there — the same Rust code on the same descriptions, hence the same rows.
 
-use std::sync::Mutex;
-
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -18,6 +16,8 @@ use study::tune::{
 use vehicle::simulation::SimulationConfig;
 
 use crate::convert::{config_from, to_python, unsigned};
+use crate::interrupt::{interrupted, interruptible};
+use crate::progress::Callback;
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -35,35 +35,6 @@ fn thread_count(threads: Option<&Bound<'_, PyAny>>, runs: usize) -> PyResult<usi
     Ok(threads.min(runs.max(1)))
 }
 
-/// Calls the Python `progress` callback (if any) from a worker thread, taking the GIL for it;
-/// the first exception it raises is kept to be raised when the batch is done.
-struct Callback<'a> {
-    callback: Option<&'a Py<PyAny>>,
-    error: Mutex<Option<PyErr>>,
-}
-
-impl<'a> Callback<'a> {
-    fn new(callback: Option<&'a Py<PyAny>>) -> Self {
-        Self { callback, error: Mutex::new(None) }
-    }
-
-    fn call(&self, args: impl for<'py> pyo3::call::PyCallArgs<'py>) {
-        let Some(callback) = self.callback else { return };
-        Python::attach(|py| {
-            if let Err(e) = callback.call1(py, args) {
-                self.error.lock().unwrap_or_else(|e| e.into_inner()).get_or_insert(e);
-            }
-        });
-    }
-
-    fn finish(self) -> PyResult<()> {
-        match self.error.into_inner().unwrap_or_else(|e| e.into_inner()) {
-            Some(error) => Err(error),
-            None => Ok(()),
-        }
-    }
-}
-
 /// The runs of a sweep description, in table order, each as JSON text (a `SweepRun`: the row's
 /// configuration columns and the complete run config) — what `run_sweep` takes, here or in a
 /// worker process. `description` is a dict, TOML text or a TOML file path of the sweep schema:
@@ -79,7 +50,8 @@ pub fn sweep_runs(description: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String
 }
 
 /// Runs a batch of `sweep_runs` descriptions on `threads` threads (default: every core) with
-/// the GIL released, calling `progress()` (with the GIL) as each run finishes. Returns one dict
+/// the GIL released, calling `progress()` (with the GIL) as each run finishes; Ctrl-C stops the
+/// runs and raises `KeyboardInterrupt`. Returns one dict
 /// per run in the order given: the configuration columns (`run`, `suspension`, `speed_kmh`,
 /// `speed_m_s`, `seed`, `contact`, `current_a`, the law's gains), the measures (SI units in
 /// the names; NaN where a run is too short for one; `None` for a missing column) and
@@ -103,8 +75,13 @@ pub fn run_sweep<'py>(
         .collect::<PyResult<_>>()?;
     let threads = thread_count(threads, runs.len())?;
     let callback = Callback::new(progress.as_ref());
-    let rows = py.detach(|| execute(&runs, threads, |_| callback.call(())));
-    callback.finish()?;
+    let (rows, stopped) =
+        interruptible(py, |stop| execute(&runs, threads, stop, |_| callback.call(())));
+    let failed = callback.finish();
+    if stopped {
+        return Err(interrupted("sweep"));
+    }
+    failed?;
     let rows = rows.map_err(value_error)?;
     let (header, cells) = table(&rows);
     let list = PyList::empty(py);
@@ -128,8 +105,9 @@ pub fn run_sweep<'py>(
 /// over the gains' bounds minimising the `objective`'s floor comfort ratio to passive over
 /// `speeds_kmh` (default 300) × `seeds` (default 1–5), the peak damper force/stroke limits and the EN 14363 bogie criterion
 /// penalised; then the Pareto sweep, `pareto_points` values per gain over the bounds. Runs with
-/// the GIL released; `progress(stage, n)` is called with `("evaluation", evaluations so far)`
-/// and `("pareto", runs in the sweep)` after each sweep run.
+/// the GIL released (Ctrl-C stops the runs and raises `KeyboardInterrupt`); `progress(stage, n)`
+/// is called with `("evaluation", evaluations so far)` and `("pareto", runs in the sweep)` after
+/// each sweep run.
 ///
 /// Returns the report as a dict: `law`, `objective`, `actuation`, `bounds` (name, lower,
 /// upper), `start_gains`/`start`, `best_gains`/`best` (gains and their assessment: `comfort`,
@@ -186,13 +164,17 @@ pub fn tune<'py>(
         threads: thread_count(threads, usize::MAX)?,
     };
     let callback = Callback::new(progress.as_ref());
-    let report = py.detach(|| {
-        study.run_with(|step| match step {
+    let (report, stopped) = interruptible(py, |stop| {
+        study.run_with(stop, |step| match step {
             TuneProgress::Evaluation { count, .. } => callback.call(("evaluation", count)),
             TuneProgress::ParetoRun { total } => callback.call(("pareto", total)),
         })
     });
-    callback.finish()?;
+    let failed = callback.finish();
+    if stopped {
+        return Err(interrupted("tune"));
+    }
+    failed?;
     let report = report.map_err(value_error)?;
     let result = to_python(py, &report)?;
     let dict = result.cast::<PyDict>()?;

@@ -462,14 +462,16 @@ pub fn simulate_vehicle(
 /// A batch of 15-DOF runs: every suspension of `suspensions` (preset names, schema dicts or
 /// `Controller`s) on the random track of every seed of `seeds` (`None`: the configured track
 /// only), spread over `threads` threads (default: the available cores) inside one call with
-/// the GIL released. The other keywords are those of `simulate_vehicle`. Returns one dict per
+/// the GIL released, with a tqdm bar of the runs on stderr unless `progress` is False; Ctrl-C
+/// stops the runs and raises `KeyboardInterrupt`. The other keywords are those of
+/// `simulate_vehicle`. Returns one dict per
 /// run, seed-major (for each seed, every suspension in order): `suspension` (label), `seed`
 /// (`None` without seeds), `summary` (as `VehicleResult.summary`) and `wall_time_s` (s). Each
 /// run is bit-identical to the same `simulate_vehicle` call.
 #[pyfunction]
 #[pyo3(signature = (
     suspensions=None, seeds=None, *, speed_kmh=None, speed_m_s=None, duration_s=None,
-    dt_s=None, spectrum=None, track=None, config=None, threads=None
+    dt_s=None, spectrum=None, track=None, config=None, threads=None, progress=true
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn compare<'py>(
@@ -484,6 +486,7 @@ pub fn compare<'py>(
     track: Option<&Bound<'py, PyAny>>,
     config: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
+    progress: bool,
 ) -> PyResult<Bound<'py, PyList>> {
     let options = RunOptions { speed_kmh, speed_m_s, duration_s, dt_s, spectrum, track, config };
     let base = options.build()?;
@@ -562,16 +565,21 @@ pub fn compare<'py>(
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     }
     .min(runs.len());
-    let (outcomes, interrupted) = crate::interrupt::interruptible(py, |stop| {
-        study::batch::run_all(runs.len(), threads, |i| {
-            runs[i].0.simulate_until(stop).map(|r| r.summary)
+    let bar = crate::progress::Bar::new(py, progress, runs.len(), "compare", "run")?;
+    let step = bar.step();
+    let (outcomes, stopped) = crate::interrupt::interruptible(py, |stop| {
+        study::batch::run_all(runs.len(), threads, stop, |i| {
+            let outcome = runs[i].0.simulate_until(stop).map(|r| r.summary);
+            step.call(());
+            outcome
         })
     });
-    if interrupted {
-        return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
-            "compare: interrupted (Ctrl-C); the batch's runs were stopped",
-        ));
+    let failed = step.finish();
+    bar.close(py)?;
+    if stopped {
+        return Err(crate::interrupt::interrupted("compare"));
     }
+    failed?;
     let list = PyList::empty(py);
     for ((_, label, seed), outcome) in runs.iter().zip(outcomes) {
         let study::batch::Timed { value: summary, wall_time_s: wall } = outcome.map_err(|e| {
