@@ -7,7 +7,7 @@ from __future__ import annotations
 import json
 import pathlib
 import subprocess
-from typing import Any, Dict
+from typing import Any, Callable, Dict
 
 import numpy as np
 import pytest
@@ -126,6 +126,26 @@ def test_batch_equals_single_runs_on_any_thread_count() -> None:
     assert rows[0]["summary"] != rows[3]["summary"]
     default = mrtrain.compare(["passive"], duration_s=SHORT)
     assert default[0]["seed"] is None and default[0]["summary"] == rows[0]["summary"]
+
+
+@pytest.mark.parametrize(
+    ("name", "call"),
+    [
+        ("compare", lambda **kw: mrtrain.compare(["passive", "skyhook"], duration_s=0.5, **kw)),
+        ("rig", lambda **kw: mrtrain.rig([200.0], [0.0, 1.0], duration_s=0.5, **kw)),
+    ],
+    ids=["compare", "rig"],
+)
+def test_batches_show_a_progress_bar_unless_told_not_to(
+    name: str, call: Callable[..., Any], capsys: pytest.CaptureFixture[str]
+) -> None:
+    """compare and rig show a tqdm bar of their two runs on stderr by default, nothing with
+    progress=False."""
+    call(progress=False)
+    assert capsys.readouterr().err == ""
+    call()
+    bar = capsys.readouterr().err
+    assert f"{name}: 100%" in bar and "2/2" in bar, bar
 
 
 def test_controller_object_equals_the_preset_it_configures() -> None:
@@ -441,16 +461,20 @@ def test_the_sampled_track_drives_the_same_run() -> None:
         mrtrain.track(step=0.0)
 
 
-def _interrupt_after_half_a_second(call: str) -> None:
-    """Runs `call` in a child interpreter, sends SIGINT 0.5 s after it started and checks that
-    it ended with KeyboardInterrupt within 3 s (the run itself stops within a millisecond; the
-    bound leaves room for the interpreter's exit on a loaded host)."""
+def _interrupt_after_half_a_second(call: str, setup: str = "") -> None:
+    """Runs `call` in a child interpreter (after `setup`, e.g. the imports the call would make),
+    sends SIGINT 0.5 s after it started and checks that it ended with KeyboardInterrupt within
+    3 s (the run itself stops within a millisecond; the bound leaves room for the interpreter's
+    exit on a loaded host)."""
     import signal
     import subprocess
     import sys
     import time
 
-    script = f"import mrtrain\nprint('started', flush=True)\n{call}\nprint('finished', flush=True)\n"
+    script = (
+        f"import mrtrain\n{setup}\nprint('started', flush=True)\n{call}\n"
+        "print('finished', flush=True)\n"
+    )
     child = subprocess.Popen(
         [sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )
@@ -473,10 +497,48 @@ def test_ctrl_c_interrupts_a_long_run_promptly() -> None:
     _interrupt_after_half_a_second("mrtrain.simulate_vehicle('clipped-nsv', duration_s=600.0)")
 
 
-def test_ctrl_c_interrupts_a_batch_promptly() -> None:
-    """A `compare` batch of four 300 s runs (about 40 s of work on two cores) stops promptly on
-    SIGINT with KeyboardInterrupt: the runs on the worker threads are told to stop (before, the
-    batch ran to its end)."""
-    _interrupt_after_half_a_second(
-        "mrtrain.compare(['passive', 'clipped-nsv', 'nsf', 'skyhook'], duration_s=300.0)"
-    )
+def _has(module: str) -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec(module) is not None
+
+
+NEEDS_PANDAS = pytest.mark.skipif(
+    not _has("pandas"), reason="pandas is in the `sweep` extra: pip install '.[sweep]'"
+)
+
+
+@pytest.mark.parametrize(
+    ("call", "setup"),
+    [
+        pytest.param(
+            "mrtrain.compare(['passive', 'clipped-nsv', 'nsf', 'skyhook'], duration_s=300.0)",
+            "import tqdm",
+            id="compare",  # four 300 s runs, about 40 s of work on two cores
+        ),
+        pytest.param(
+            "mrtrain.rig([250.0, 300.0], [0.0, 1.0], duration_s=300.0)",
+            "import tqdm",
+            id="rig",  # four 300 s cells with the creep contact, about 12 s of work
+        ),
+        pytest.param(
+            "mrtrain.sweep({'base': {'duration_s': 300.0}, 'grid': {'seeds': [1, 2, 3, 4]}})",
+            "import pandas, tqdm",
+            marks=NEEDS_PANDAS,
+            id="sweep",  # four 300 s runs
+        ),
+        pytest.param(
+            "mrtrain.tune('skyhook', seeds=[1, 2], duration_s=300.0)",
+            "import pandas, tqdm",
+            marks=NEEDS_PANDAS,
+            id="tune",  # the passive references alone are two 300 s runs
+        ),
+    ],
+)
+def test_ctrl_c_interrupts_a_batch_promptly(call: str, setup: str) -> None:
+    """A batch of runs (compare, the rig grid, a local sweep, a tuning; each many seconds of
+    work on two cores) stops promptly on SIGINT with KeyboardInterrupt: the runs on the worker
+    threads are told to stop (before, only compare's were; the others ran to their end). The
+    imports the call makes are done before the clock starts, and the progress bars are on: the
+    workers take the GIL for them while the calling thread polls for the signal."""
+    _interrupt_after_half_a_second(call, setup)

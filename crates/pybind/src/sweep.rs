@@ -51,11 +51,10 @@ pub fn sweep_runs(description: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String
 
 /// Runs a batch of `sweep_runs` descriptions on `threads` threads (default: every core) with
 /// the GIL released, calling `progress()` (with the GIL) as each run finishes; Ctrl-C stops the
-/// runs and raises `KeyboardInterrupt`. Returns one dict
-/// per run in the order given: the configuration columns (`run`, `suspension`, `speed_kmh`,
-/// `speed_m_s`, `seed`, `contact`, `current_a`, the law's gains), the measures (SI units in
-/// the names; NaN where a run is too short for one; `None` for a missing column) and
-/// `wall_time_s`. A failed run raises `ValueError` naming it.
+/// runs and raises `KeyboardInterrupt`. Returns one dict per run in the order given: the
+/// configuration columns (`run`, `suspension`, `speed_kmh`, `speed_m_s`, `seed`, `contact`,
+/// `current_a`, the law's gains), the measures (SI units in the names; NaN where a run is too
+/// short for one; `None` for a missing column) and `wall_time_s`. A failed run raises `ValueError` naming it.
 #[pyfunction]
 #[pyo3(signature = (runs, *, threads=None, progress=None))]
 pub fn run_sweep<'py>(

@@ -1,5 +1,6 @@
-//! Independent runs on all cores: [`vehicle::simulation::run_batch`] with each run's wall time
-//! and a clear error for a run that did not finish.
+//! Independent runs on all cores: [`vehicle::simulation::run_batch`] with each run's wall time,
+//! a clear error for a run that did not finish, and a stop (e.g. the user's Ctrl-C) that the
+//! runs not yet started obey by not starting.
 
 use std::time::Instant;
 

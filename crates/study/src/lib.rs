@@ -2,7 +2,8 @@
 //! `mrtrain` CLI and the Python package): what both need and neither should write twice.
 //!
 //! - [`names`]: every preset and spectrum name, one spelling and one error text;
-//! - [`batch`]: independent runs on all cores, keeping only what the caller asks for;
+//! - [`batch`]: independent runs on all cores, keeping only what the caller asks for, until told
+//!   to stop;
 //! - [`comparison`]: suspensions × seeds, ratios to a reference, mean ± standard deviation;
 //! - [`damper_file`]: a fitted damper parameter file applied to a run (plant and controller);
 //! - [`overrides`]: the flags and keywords a front end applies over a run configuration;
