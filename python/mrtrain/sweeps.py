@@ -125,7 +125,8 @@ def sweep(
     ``distributed.Client``, or a scheduler address to connect to for this call), each batch on
     ``threads`` Rust threads in its worker (default 1: the workers' own threads are the
     parallelism). ``progress`` shows a tqdm bar (off for scripts). An invalid description or a
-    failed run raises ``ValueError`` naming the run and the field.
+    failed run raises ``ValueError`` naming the run and the field; Ctrl-C on the local backend
+    stops the runs and raises ``KeyboardInterrupt``.
     """
     if backend not in ("local", "dask"):
         raise ValueError(f"`backend` = {backend!r} must be 'local' or 'dask'")

@@ -91,8 +91,8 @@ def tune(
     ``modal-skyhook``) for ``objective`` (``nmv``, ``wd-rms``, ``sperling``, ``weighted``) with
     ``actuation`` ``mr`` or ``semi-active``, as ``mrtrain tune`` does, then sweeps
     ``pareto_points`` values per gain over the bounds for the Pareto fronts (0: none). The
-    runs use ``threads`` Rust threads (default: every core) with the GIL released;
-    ``progress`` shows tqdm bars (evaluations, then the sweep's runs). ``config`` is a base
+    runs use ``threads`` Rust threads (default: every core) with the GIL released (Ctrl-C
+    stops them and raises ``KeyboardInterrupt``); ``progress`` shows tqdm bars (evaluations, then the sweep's runs). ``config`` is a base
     run config (dict, TOML text or file). Bad input raises ``ValueError`` naming it.
     """
     require("pandas", "sweep", "mrtrain.tune")
