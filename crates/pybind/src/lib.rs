@@ -9,7 +9,8 @@
 //! [`control`] (controller), [`vehicle`] (the 15-DOF vehicle: runs and batches) with its
 //! [`vehicle_result`] and the run [`arguments`] it shares with [`quarter_car`], [`stability`]
 //! (running stability and the roller-rig grid), [`sweep`] (study: sweeps and gain tuning).
-//! The conversions shared by all of them live in [`convert`].
+//! The conversions shared by all of them live in [`convert`]; Ctrl-C during a long call in
+//! [`interrupt`], progress from a batch's worker threads in [`progress`].
 
 pub mod arguments;
 pub mod comfort;
@@ -17,6 +18,7 @@ pub mod control;
 pub mod convert;
 pub mod damper;
 pub mod interrupt;
+pub mod progress;
 pub mod quarter_car;
 pub mod stability;
 pub mod sweep;

@@ -73,14 +73,16 @@ pub fn simulate_vehicle(
 /// A batch of 15-DOF runs: every suspension of `suspensions` (preset names, schema dicts or
 /// `Controller`s) on the random track of every seed of `seeds` (`None`: the configured track
 /// only), spread over `threads` threads (default: the available cores) inside one call with
-/// the GIL released. The other keywords are those of `simulate_vehicle`. Returns one dict per
+/// the GIL released, with a tqdm bar of the runs on stderr unless `progress` is False; Ctrl-C
+/// stops the runs and raises `KeyboardInterrupt`. The other keywords are those of
+/// `simulate_vehicle`. Returns one dict per
 /// run, seed-major (for each seed, every suspension in order): `suspension` (label), `seed`
 /// (`None` without seeds), `summary` (as `VehicleResult.summary`) and `wall_time_s` (s). Each
 /// run is bit-identical to the same `simulate_vehicle` call.
 #[pyfunction]
 #[pyo3(signature = (
     suspensions=None, seeds=None, *, speed_kmh=None, speed_m_s=None, duration_s=None,
-    dt_s=None, spectrum=None, track=None, config=None, threads=None
+    dt_s=None, spectrum=None, track=None, config=None, threads=None, progress=true
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn compare<'py>(
@@ -95,6 +97,7 @@ pub fn compare<'py>(
     track: Option<&Bound<'py, PyAny>>,
     config: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
+    progress: bool,
 ) -> PyResult<Bound<'py, PyList>> {
     let options = RunOptions { speed_kmh, speed_m_s, duration_s, dt_s, spectrum, track, config };
     let base = options.build()?;
@@ -133,14 +136,18 @@ pub fn compare<'py>(
         },
         None => study::batch::default_threads(),
     };
-    let (comparison, interrupted) = crate::interrupt::interruptible(py, |stop| {
-        Comparison::run(&base, &chosen, &seeds, threads, false, stop, |_, _| {})
+    let runs = chosen.len() * seeds.len().max(1);
+    let bar = crate::progress::Bar::new(py, progress, runs, "compare", "run")?;
+    let step = bar.step();
+    let (comparison, stopped) = crate::interrupt::interruptible(py, |stop| {
+        Comparison::run(&base, &chosen, &seeds, threads, false, stop, |_, _| step.call(()))
     });
-    if interrupted {
-        return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
-            "compare: interrupted (Ctrl-C); the batch's runs were stopped",
-        ));
+    let failed = step.finish();
+    bar.close(py)?;
+    if stopped {
+        return Err(crate::interrupt::interrupted("compare"));
     }
+    failed?;
     let comparison = comparison.map_err(|e| match e {
         ComparisonError::SeedsNeedARandomTrack => value_error(OverrideError::NotRandom("seeds")),
         other => value_error(other),

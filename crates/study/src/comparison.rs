@@ -179,7 +179,7 @@ impl Comparison {
                 runs.push((label.clone(), seed, run));
             }
         }
-        let outcomes = run_all(runs.len(), threads, |i| {
+        let outcomes = run_all(runs.len(), threads, stop, |i| {
             let (label, seed, run) = &runs[i];
             let outcome = if keep_records {
                 run.simulate_until(stop).map(|r| (r.summary.clone(), Some(r)))?
