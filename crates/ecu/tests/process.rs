@@ -43,7 +43,7 @@ fn fault_injection_through_the_socket_and_a_finished_log_on_sigterm() {
     // frames below never reach it, short enough for the silent-sender step to see it.
     const TIMEOUT_NS: u64 = 250_000_000;
     let toml = format!(
-        "[timing]\nperiod_s = 0.001\n[link]\ntimeout_s = {}\nrecovery_frames = 5\n[log]\npath = {:?}\n",
+        "[timing]\nperiod_s = 0.001\nwatchdog_s = 1.0\n[link]\ntimeout_s = {}\nrecovery_frames = 5\n[log]\npath = {:?}\n",
         TIMEOUT_NS as f64 * 1e-9,
         log.display().to_string()
     );

@@ -139,13 +139,15 @@ fn spawn(
         }
     });
     let deadline = Instant::now() + Duration::from_secs(10);
+    let mut said = Vec::new();
     let ecu = loop {
         let line = rx
             .recv_timeout(deadline.saturating_duration_since(Instant::now()))
-            .expect("ecu did not start");
+            .unwrap_or_else(|e| panic!("ecu did not start ({e}); it said {said:?}"));
         if let Some(addr) = line.trim().strip_prefix("mrtrain-ecu: listening on udp://") {
             break addr.parse().unwrap();
         }
+        said.push(line);
     };
     EcuProcess { child, peer, ecu, stderr: rx, config }
 }
