@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # mrtrain's one test command (README, .ci/run). Installs what it needs, then: format, lints, the
 # API docs (warnings are errors), all Rust tests (unit, integration, property, doc, benches in
-# test mode), the no-std/no-alloc probe for the Cortex-M4F target, the README's commands (release
-# build), and the Python package built into a fresh venv with its pytest suite (which runs the
+# test mode), the no-std/no-alloc probe for the Cortex-M4F target, the README's commands (on the
+# test build's binaries), and the Python package built into a fresh venv with its pytest suite (which runs the
 # README's Python snippets).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,6 +41,12 @@ else
         --target-dir target/firmware-host
     echo "firmware linked for the host"
 fi
+
+# The README's commands and the Python suite's CLI comparisons run the `mrtrain` and
+# `mrtrain-ecu` binaries `cargo test` has just built (the numerical crates are optimised in that
+# profile, and the results are the release build's bit for bit): a second, release build of the
+# workspace would cost five minutes for nothing the tests see.
+export MRTRAIN_BIN_DIR="$PWD/target/debug" MRTRAIN_CLI="$PWD/target/debug/mrtrain"
 
 step "README commands: every \`cargo run\` line runs as written and leaves nothing in the root"
 scripts/check-readme-commands.sh
