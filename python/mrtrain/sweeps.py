@@ -90,14 +90,21 @@ def dask_rows(
             f"got {type(client).__name__}"
         )
     try:
-        batches = [runs[k : k + batch_size] for k in range(0, len(runs), batch_size)]
+        # Runs dealt round-robin into the batches (batch k: runs k, k + n, k + 2n, …), not cut
+        # into consecutive slices: a grid lists its runs axis by axis (e.g. every passive run,
+        # then every MR run, at twice the cost), so consecutive slices would give one worker
+        # the expensive half and leave the other idle for the second half of the sweep.
+        count = -(-len(runs) // batch_size)
+        members = [list(range(k, len(runs), count)) for k in range(count)]
+        batches = [[runs[i] for i in batch] for batch in members]
         futures = client.map(run_batch, batches, threads=threads, pure=False)
         index = {future.key: k for k, future in enumerate(futures)}
-        results: List[List[Dict[str, Any]]] = [[] for _ in batches]
+        rows: List[Optional[Dict[str, Any]]] = [None] * len(runs)
         try:
             for future in distributed.as_completed(futures):
                 k = index[future.key]
-                results[k] = future.result()
+                for i, row in zip(members[k], future.result()):
+                    rows[i] = row
                 progress.update(len(batches[k]))
         except BaseException:
             client.cancel(futures)
@@ -105,7 +112,7 @@ def dask_rows(
     finally:
         if own is not None:
             own.close()
-    return [row for batch in results for row in batch]
+    return [row for row in rows if row is not None]
 
 
 def sweep(
