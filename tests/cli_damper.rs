@@ -7,14 +7,12 @@ use mr_model::{DamperModel, VepParams};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn mrtrain(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_mrtrain")).args(args).output().unwrap()
-}
+mod common;
+
+use common::mrtrain;
 
 fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("mrtrain-cli-damper-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch(&format!("damper-{name}"))
 }
 
 /// Writes synthetic VEP tests (Table 4.2, 2 % noise) as one CSV with a `test` column, in mm/kN.

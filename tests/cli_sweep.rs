@@ -1,18 +1,9 @@
 //! `mrtrain sweep` as a user meets it: a TOML sweep in, one row per run out (CSV or JSON), the
 //! same table on every run, and one clear line for a bad description.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn mrtrain(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mrtrain")).args(args).output().expect("run mrtrain")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("mrtrain-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::{mrtrain, scratch};
 
 /// The table without its last column (`wall_time_s`, the only one that differs between runs).
 fn without_wall_time(csv: &str) -> Vec<String> {

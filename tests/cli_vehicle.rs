@@ -1,17 +1,10 @@
 //! The CLI as a user meets it: the main job, example configs, and one clear line for bad input.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn mrtrain(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mrtrain")).args(args).output().expect("run mrtrain")
-}
+mod common;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("mrtrain-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::{mrtrain, scratch};
 
 fn example(name: &str) -> String {
     format!("{}/examples/{name}", env!("CARGO_MANIFEST_DIR"))
