@@ -22,8 +22,15 @@ cargo clippy --workspace --all-targets --locked -- -D warnings
 step "cargo doc -D warnings (the API docs build clean: no broken intra-doc links)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
 
-step "cargo test (workspace, all targets, doc tests)"
-cargo test --workspace --all-targets --locked
+step "Rust tests (workspace, all targets: unit, integration, property, benches in test mode; doc tests)"
+# cargo-nextest where it is installed (.config/nextest.toml): every test in its own process, both
+# cores busy across the test binaries (cargo test runs the binaries one after the other, so one
+# long test leaves a core idle). Doc tests always through cargo test (nextest does not run them).
+if cargo nextest --version >/dev/null 2>&1; then
+    cargo nextest run --workspace --all-targets --locked
+else
+    cargo test --workspace --all-targets --locked
+fi
 cargo test --workspace --doc --locked
 
 step "firmware: ecu-core, controller and mr-model linked without std or an allocator"

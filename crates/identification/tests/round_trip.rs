@@ -167,10 +167,8 @@ fn held_out_tests_are_predicted_at_the_noise_level() {
     }
 }
 
-/// The current-law comparison picks the law the data were made with (Bouc–Wen: saturating
-/// `α(i)` and `c(i)` against the polynomial defaults).
-#[test]
-fn the_comparison_picks_the_generating_current_law() {
+/// Bouc–Wen models with saturating `α(i)` and `c(i)` and with the polynomial defaults.
+fn bouc_wen_current_laws() -> (DamperModel<f64>, DamperModel<f64>) {
     use mr_model::CurrentLaw;
     let p = BoucWenParams::<f64>::default();
     let saturating = DamperModel::BoucWen(BoucWenParams {
@@ -184,21 +182,38 @@ fn the_comparison_picks_the_generating_current_law() {
         ..p
     });
     let polynomial = DamperModel::BoucWen(BoucWenParams { beta: 0.5 * p.gamma, ..p });
+    (saturating, polynomial)
+}
+
+/// The current-law comparison on records of `truth` (current law `law`), fitted from `template`
+/// (the other law): it must still end on the generating one, at the noise level.
+fn comparison_picks(truth: DamperModel<f64>, law: &str, template: DamperModel<f64>) {
     let options = FitOptions { compare_laws: true, ..FitOptions::default() };
-    for (truth, law) in [(saturating, "saturating"), (polynomial, "polynomial")] {
-        let data = records(&truth, &[0.0, 0.5, 1.0, 1.5, 2.0]);
-        // Start from the other law: the comparison must still end on the generating one.
-        let template = if law == "saturating" { polynomial } else { saturating };
-        let fitted = fit(&template, &data, &options).unwrap();
-        let c = &fitted.report.law_comparison;
-        eprintln!(
-            "data {law}: {:?}",
-            c.iter().map(|c| (c.law.as_str(), c.nrmse, c.aic)).collect::<Vec<_>>()
-        );
-        assert_eq!(fitted.report.current_law, law);
-        assert_eq!(c[0].law, law);
-        assert!((c[0].nrmse - NOISE).abs() < 0.002, "{}", c[0].nrmse);
-    }
+    let data = records(&truth, &[0.0, 0.5, 1.0, 1.5, 2.0]);
+    let fitted = fit(&template, &data, &options).unwrap();
+    let c = &fitted.report.law_comparison;
+    eprintln!(
+        "data {law}: {:?}",
+        c.iter().map(|c| (c.law.as_str(), c.nrmse, c.aic)).collect::<Vec<_>>()
+    );
+    assert_eq!(fitted.report.current_law, law);
+    assert_eq!(c[0].law, law);
+    assert!((c[0].nrmse - NOISE).abs() < 0.002, "{}", c[0].nrmse);
+}
+
+/// The current-law comparison picks saturating laws from data made with them (two tests, not
+/// one loop, so that the two long fits run side by side).
+#[test]
+fn the_comparison_picks_a_generating_saturating_law() {
+    let (saturating, polynomial) = bouc_wen_current_laws();
+    comparison_picks(saturating, "saturating", polynomial);
+}
+
+/// The current-law comparison picks the polynomial laws from data made with them.
+#[test]
+fn the_comparison_picks_a_generating_polynomial_law() {
+    let (saturating, polynomial) = bouc_wen_current_laws();
+    comparison_picks(polynomial, "polynomial", saturating);
 }
 
 /// Records at 200 Hz and 5 kHz (made with 0.1 ms substeps, i.e. a nearly exact truth) fit with

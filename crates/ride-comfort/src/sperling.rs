@@ -19,9 +19,23 @@
 //! `B(f_k)² G(f_k) Δf` over the bins with `0.5 ≤ f_k ≤ 30 Hz`.
 
 use crate::error::{ComfortError, check_fs, check_samples};
-use rustfft::FftPlanner;
 use rustfft::num_complex::Complex64;
+use rustfft::{Fft, FftPlanner};
+use std::cell::RefCell;
 use std::f64::consts::TAU;
+use std::sync::Arc;
+
+thread_local! {
+    /// One FFT planner per thread. rustfft keeps every length's plan (algorithm and twiddle
+    /// factors) in its planner, so the PSDs after a thread's first reuse the plan instead of
+    /// recomputing it. The plan for a length is the same either way, and so are the results.
+    static PLANNER: RefCell<FftPlanner<f64>> = RefCell::new(FftPlanner::new());
+}
+
+/// The forward FFT of `len` points, from this thread's planner.
+fn forward_fft(len: usize) -> Arc<dyn Fft<f64>> {
+    PLANNER.with(|planner| planner.borrow_mut().plan_fft_forward(len))
+}
 
 /// Lower edge of the Sperling band, Hz.
 pub const SPERLING_F_MIN: f64 = 0.5;
@@ -77,7 +91,7 @@ pub fn welch_psd(a: &[f64], fs: f64, segment_len: usize) -> Result<Psd, ComfortE
     let window: Vec<f64> =
         (0..len).map(|i| 0.5 - 0.5 * (TAU * i as f64 / len as f64).cos()).collect();
     let w2: f64 = window.iter().map(|w| w * w).sum();
-    let fft = FftPlanner::new().plan_fft_forward(len);
+    let fft = forward_fft(len);
     let mut buf = vec![Complex64::default(); len];
     let mut scratch = vec![Complex64::default(); fft.get_inplace_scratch_len()];
     let bins = len / 2 + 1;
