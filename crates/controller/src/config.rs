@@ -241,6 +241,14 @@ impl<T: Real> ControllerConfig<T> {
                 ],
                 &fs.bogie_velocity,
             ),
+            (
+                [
+                    "fail_safe.bogie_acceleration.min",
+                    "fail_safe.bogie_acceleration.max",
+                    "fail_safe.bogie_acceleration.max_rate",
+                ],
+                &fs.bogie_acceleration,
+            ),
         ];
         for (fields, signal) in signals {
             limits(fields, signal)?;

@@ -3,7 +3,7 @@
 //! ```text
 //! x ──validate──► differentiator ──► v, ẍ, vm ─────────────┐
 //! f ──validate──► y = x − (f − f0)/k ──► ẏ  (or observer)  ├─► law ─► clip + inverse ─► dynamics ─► i
-//! ẋ_s, ẍ_s, ẋ_u ──validate────────────────────────────────┘
+//! ẋ_s, ẍ_s, ẋ_u, ẍ_u ──validate───────────────────────────┘
 //! ```
 
 use mr_model::{QuadraticInCurrent, Real, Saturation, SharedStates, velocity_amplitude};
@@ -29,6 +29,7 @@ struct DamperMemory<T> {
     body_velocity_check: SignalValidator<T>,
     body_acceleration_check: SignalValidator<T>,
     bogie_velocity_check: SignalValidator<T>,
+    bogie_acceleration_check: SignalValidator<T>,
     displacement_filter: Differentiator<T>,
     estimator: StateEstimator<T>,
     velocity_amplitude: T,
@@ -45,6 +46,7 @@ impl<T: Real> DamperMemory<T> {
             body_velocity_check: SignalValidator::default(),
             body_acceleration_check: SignalValidator::default(),
             bogie_velocity_check: SignalValidator::default(),
+            bogie_acceleration_check: SignalValidator::default(),
             displacement_filter: Differentiator::default(),
             estimator: StateEstimator::default(),
             velocity_amplitude: T::zero(),
@@ -223,8 +225,9 @@ fn truck_mean<T: Real>(samples: [Option<T>; 2]) -> Option<T> {
     }
 }
 
-/// One LQG estimator tick on the frame's displacements and body accelerations (per truck, the
-/// mean of its two dampers): each damper's share of its truck's LQR force, N.
+/// One LQG estimator tick on the frame's displacements, body accelerations and bogie
+/// accelerations (per truck, the mean of its two dampers): each damper's share of its truck's
+/// LQR force, N.
 fn lqg_demand<T: Real, const N: usize>(
     estimator: &mut LqgEstimator<T>,
     gains: &LqgGains<T>,
@@ -238,6 +241,8 @@ fn lqg_demand<T: Real, const N: usize>(
         pair(1, |s| s.displacement),
         pair(0, |s| s.body_acceleration),
         pair(1, |s| s.body_acceleration),
+        pair(0, |s| s.bogie_acceleration),
+        pair(1, |s| s.bogie_acceleration),
     ];
     let truck = estimator.update(gains, &y);
     let half = mr_model::real::<T>(0.5);
@@ -383,12 +388,19 @@ impl<T: Real> TickContext<'_, T> {
             self.required.bogie_velocity,
             signals.bogie_velocity,
         );
+        let bogie_acceleration = self.check(
+            &mut memory.bogie_acceleration_check,
+            &limits.bogie_acceleration,
+            self.required.bogie_acceleration,
+            signals.bogie_acceleration,
+        );
         let faults = DamperFaults {
             displacement: x.flags,
             force: f.flags,
             body_velocity: body_velocity.flags,
             body_acceleration: body_acceleration.flags,
             bogie_velocity: bogie_velocity.flags,
+            bogie_acceleration: bogie_acceleration.flags,
             step: false,
         };
 
@@ -454,7 +466,8 @@ impl<T: Real> TickContext<'_, T> {
         let required = self.required;
         let law_signals_usable = (!required.body_velocity || body_velocity.usable)
             && (!required.body_acceleration || body_acceleration.usable)
-            && (!required.bogie_velocity || bogie_velocity.usable);
+            && (!required.bogie_velocity || bogie_velocity.usable)
+            && (!required.bogie_acceleration || bogie_acceleration.usable);
         if !(x.usable && law_signals_usable) {
             return self.safe(memory, faults, Some(state));
         }

@@ -42,6 +42,10 @@ pub struct FailSafeConfig<T> {
     pub body_acceleration: SignalLimits<T>,
     /// Bogie velocity, m/s: ±5 m/s, 200 m/s², stuck after 100 ticks.
     pub bogie_velocity: SignalLimits<T>,
+    /// Bogie (truck-frame) lateral acceleration, m/s²: ±100 m/s², 10⁵ m/s³, stuck after 100
+    /// ticks (the 15-DOF trucks reach 8 m/s² and 1.4·10³ m/s³ at 300 km/h on the German
+    /// low-interference track).
+    pub bogie_acceleration: SignalLimits<T>,
 }
 
 impl<T: Real> Default for FailSafeConfig<T> {
@@ -57,6 +61,7 @@ impl<T: Real> Default for FailSafeConfig<T> {
             body_velocity: SignalLimits::new(-2.0, 2.0, 50.0, 100),
             body_acceleration: SignalLimits::new(-50.0, 50.0, 2e4, 100),
             bogie_velocity: SignalLimits::new(-5.0, 5.0, 200.0, 100),
+            bogie_acceleration: SignalLimits::new(-100.0, 100.0, 1e5, 100),
         }
     }
 }
@@ -88,6 +93,8 @@ pub struct DamperFaults {
     pub body_acceleration: FaultFlags,
     /// Bogie velocity.
     pub bogie_velocity: FaultFlags,
+    /// Bogie acceleration.
+    pub bogie_acceleration: FaultFlags,
     /// The tick's `dt` was non-finite or outside `[dt_min_s, dt_max_s]` (no signal was checked).
     pub step: bool,
 }
@@ -100,6 +107,7 @@ impl DamperFaults {
                 && self.force.is_empty()
                 && self.body_velocity.is_empty()
                 && self.body_acceleration.is_empty()
-                && self.bogie_velocity.is_empty())
+                && self.bogie_velocity.is_empty()
+                && self.bogie_acceleration.is_empty())
     }
 }

@@ -31,6 +31,9 @@ pub struct DamperSignals<T> {
     pub body_acceleration: Option<T>,
     /// Absolute bogie/unsprung velocity `ẋ_u` at the damper, m/s (groundhook).
     pub bogie_velocity: Option<T>,
+    /// Absolute bogie (truck-frame) lateral acceleration `ẍ_u` at the damper, m/s² (LQG:
+    /// `docs/physics.md` §13).
+    pub bogie_acceleration: Option<T>,
 }
 
 /// The measurements of one control tick for `N` dampers (4 in the vehicle, 1 in the quarter car).

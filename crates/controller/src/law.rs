@@ -201,7 +201,7 @@ pub enum LawConfig<T> {
     /// Acceleration-driven damping (Savaresi et al. 2005): `i_on` when `ẍ_s · v > 0`, else 0 A.
     Add(OnOffGains<T>),
     /// Clipped-optimal LQG: the LQR force of a Kalman estimate of the car body and trucks from
-    /// the damper displacements, body accelerometers and damper forces, clipped (four dampers
+    /// the damper displacements, body and bogie accelerometers and damper forces, clipped (four dampers
     /// only; `docs/physics.md` §13).
     Lqg(LqgGains<T>),
 }
@@ -221,6 +221,8 @@ pub struct RequiredSignals {
     pub body_acceleration: bool,
     /// Absolute bogie/unsprung velocity `ẋ_u` at the damper.
     pub bogie_velocity: bool,
+    /// Absolute bogie (truck-frame) lateral acceleration `ẍ_u` at the damper.
+    pub bogie_acceleration: bool,
 }
 
 /// The modal velocities `[ẏ_lat, ẏ_yaw,d]` of each damper from the body velocities at the
@@ -283,8 +285,11 @@ impl<T: Real> LawConfig<T> {
             Self::Hybrid(_) => {
                 RequiredSignals { body_velocity: true, bogie_velocity: true, ..none }
             }
-            Self::Add(_) | Self::ModalSkyhook(_) | Self::Lqg(_) => {
+            Self::Add(_) | Self::ModalSkyhook(_) => {
                 RequiredSignals { body_acceleration: true, ..none }
+            }
+            Self::Lqg(_) => {
+                RequiredSignals { body_acceleration: true, bogie_acceleration: true, ..none }
             }
             Self::PassiveOff
             | Self::PassiveOn(_)

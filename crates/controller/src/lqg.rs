@@ -13,12 +13,14 @@
 //! u*_k = −K x̂_k                                             LQR demand per truck
 //! ```
 //!
-//! The measurements `y = [Δ_l, Δ_t, a_l, a_t]` ([`LQG_MEASUREMENTS`]) are the damper
-//! displacements per truck and the body accelerations at the secondary suspension per truck
-//! (each the mean over the truck's left and right damper). The body accelerometer of tick `k`
-//! reads the acceleration of the previous tick (the closed loop's one step of latency), so its
-//! row of `C` is the design's `C_a Φ⁻¹` and of `D` is `D_a − C_a Φ⁻¹ Γ`: an exact measurement of
-//! `x_k`. The transition is stored as `Φ − I` so that an `f32` tick keeps the small part of `Φ`
+//! The measurements `y = [Δ_l, Δ_t, a_l, a_t, a_b1, a_b2]` ([`LQG_MEASUREMENTS`]) are the
+//! damper displacements per truck, the body accelerations at the secondary suspension per truck
+//! and the truck-frame (bogie) lateral accelerations per truck (each the mean over the truck's
+//! left and right damper). The accelerometers of tick `k` read the accelerations of the previous
+//! tick (the closed loop's one step of latency), so their rows of `C` are the design's `C_a Φ⁻¹`
+//! and of `D` are `D_a − C_a Φ⁻¹ Γ`: a measurement of `x_k`, exact but for the wheelset
+//! displacements of the last tick, which the design's noise model correlates with the process
+//! noise that moved `x_k` (`docs/physics.md` §13.2). The transition is stored as `Φ − I` so that an `f32` tick keeps the small part of `Φ`
 //! to full relative precision (`Φ` itself is `I + O(Δt)`).
 //!
 //! Each damper is asked for half its truck's force (`f_d = u*_truck / 2`); the force tracking
@@ -29,8 +31,9 @@ use mr_model::Real;
 /// States of the design model: 7 positions (m, rad) then their 7 velocities (m/s, rad/s):
 /// `y_c, φ_c, θ_c, y_t1, φ_t1, y_t2, φ_t2`.
 pub const LQG_STATES: usize = 14;
-/// Measurements: `[Δ_l, Δ_t]` (m) and `[a_l, a_t]` (m/s²), per truck.
-pub const LQG_MEASUREMENTS: usize = 4;
+/// Measurements: `[Δ_l, Δ_t]` (m), the body accelerations `[a_l, a_t]` (m/s²) and the truck
+/// accelerations `[a_b1, a_b2]` (m/s²), per truck.
+pub const LQG_MEASUREMENTS: usize = 6;
 /// Inputs: the lateral secondary force per truck, N (positive resisting positive `Δ̇`).
 pub const LQG_INPUTS: usize = 2;
 

@@ -256,8 +256,9 @@ fn fault_bits(faults: &DamperFaults) -> u16 {
         faults.body_velocity,
         faults.body_acceleration,
         faults.bogie_velocity,
+        faults.bogie_acceleration,
     ];
-    let mut bits = u16::from(faults.step) << 5;
+    let mut bits = u16::from(faults.step) << signals.len();
     for (s, flags) in signals.iter().enumerate() {
         bits |= u16::from(!flags.is_empty()) << s;
     }
@@ -267,12 +268,13 @@ fn fault_bits(faults: &DamperFaults) -> u16 {
 /// Bit `s` set when signal `s` is present and non-finite or outside `[min, max]` of its
 /// fail-safe limits — the signals the law does not use included.
 fn invalid_signal_bits<T: Real>(signals: &DamperSignals<T>, limits: &FailSafeConfig<T>) -> u16 {
-    let checks: [(Option<T>, &SignalLimits<T>); 5] = [
+    let checks: [(Option<T>, &SignalLimits<T>); 6] = [
         (signals.displacement, &limits.displacement),
         (signals.force, &limits.force),
         (signals.body_velocity, &limits.body_velocity),
         (signals.body_acceleration, &limits.body_acceleration),
         (signals.bogie_velocity, &limits.bogie_velocity),
+        (signals.bogie_acceleration, &limits.bogie_acceleration),
     ];
     let mut bits = 0;
     for (s, (value, limits)) in checks.iter().enumerate() {
@@ -294,6 +296,7 @@ fn narrow<T: Real>(signals: &DamperSignals<f64>) -> DamperSignals<T> {
         body_velocity: signals.body_velocity.map(real),
         body_acceleration: signals.body_acceleration.map(real),
         bogie_velocity: signals.bogie_velocity.map(real),
+        bogie_acceleration: signals.bogie_acceleration.map(real),
     }
 }
 

@@ -37,7 +37,7 @@
 //! What a replay can still do with a key: frames recorded in a session older than the last
 //! [`RETIRED_SESSIONS`] restarts, or before the ECU itself started, are accepted after a silence
 //! like a restarted sender. Closing that needs the sender to prove freshness against the ECU's
-//! own session (a challenge–response), which protocol version 2 does not have.
+//! own session (a challenge–response), which protocol version 3 does not have.
 
 /// How many earlier reference sessions the window remembers to refuse their replays.
 pub const RETIRED_SESSIONS: usize = 8;

@@ -16,9 +16,9 @@
 //! | offset | size | type | field |
 //! |---:|---:|---|---|
 //! | 0 | 4 | `[u8; 4]` | magic `b"MRTE"` ([`MAGIC`]) |
-//! | 4 | 1 | `u8` | protocol version, [`VERSION`] = 2 |
+//! | 4 | 1 | `u8` | protocol version, [`VERSION`] = 3 |
 //! | 5 | 1 | `u8` | message type: 1 sensor frame, 2 command frame ([`MessageType`]) |
-//! | 6 | 2 | `u16` | frame length in bytes including tag and CRC (208 or 136) |
+//! | 6 | 2 | `u16` | frame length in bytes including tag and CRC (240 or 136) |
 //! | 8 | 4 | `u32` | session of the sender: chosen anew at each start (random or a boot counter) |
 //! | 12 | 4 | `u32` | sequence number of the sender within its session, +1 per frame, wrapping |
 //! | 16 | 8 | `u64` | timestamp of the sender, ns (simulation time or the sender's clock) |
@@ -30,18 +30,19 @@
 //! | len − 20 | 16 | `[u8; 16]` | tag: HMAC-SHA-256(key, bytes 0..len − 20), first 16 bytes; zeros without a key |
 //! | len − 4 | 4 | `u32` | CRC-32 (ISO-HDLC, as zlib/Ethernet) of bytes 0..len − 4 (tag included) |
 //!
-//! ## Sensor frame (type 1, [`SENSOR_FRAME_LEN`] = 208 bytes)
+//! ## Sensor frame (type 1, [`SENSOR_FRAME_LEN`] = 240 bytes)
 //!
 //! | offset | size | type | field |
 //! |---:|---:|---|---|
 //! | 0 | 24 | | header |
 //! | 24 | 4 | `u32` | validity mask: bit `8·d + s` set ⇔ signal `s` of damper `d` is present |
-//! | 28 + 40·d | 8 | `f64` | damper `d`: LVDT displacement `x`, m (s = 0) |
-//! | 36 + 40·d | 8 | `f64` | damper `d`: strain-gauge force `f`, N (s = 1) |
-//! | 44 + 40·d | 8 | `f64` | damper `d`: car-body lateral velocity at the damper `ẋ_s`, m/s (s = 2) |
-//! | 52 + 40·d | 8 | `f64` | damper `d`: car-body lateral acceleration at the damper `ẍ_s`, m/s² (s = 3) |
-//! | 60 + 40·d | 8 | `f64` | damper `d`: bogie lateral velocity at the damper `ẋ_u`, m/s (s = 4) |
-//! | 188 | 20 | | trailer (tag, CRC) |
+//! | 28 + 48·d | 8 | `f64` | damper `d`: LVDT displacement `x`, m (s = 0) |
+//! | 36 + 48·d | 8 | `f64` | damper `d`: strain-gauge force `f`, N (s = 1) |
+//! | 44 + 48·d | 8 | `f64` | damper `d`: car-body lateral velocity at the damper `ẋ_s`, m/s (s = 2) |
+//! | 52 + 48·d | 8 | `f64` | damper `d`: car-body lateral acceleration at the damper `ẍ_s`, m/s² (s = 3) |
+//! | 60 + 48·d | 8 | `f64` | damper `d`: bogie lateral velocity at the damper `ẋ_u`, m/s (s = 4) |
+//! | 68 + 48·d | 8 | `f64` | damper `d`: bogie lateral acceleration at the damper `ẍ_u`, m/s² (s = 5) |
+//! | 220 | 20 | | trailer (tag, CRC) |
 //!
 //! Dampers `d` = 0 ll, 1 lr, 2 tl, 3 tr (leading/trailing truck, left/right), as
 //! [`controller::LEADING_LEFT`] …; sign conventions as [`controller::DamperSignals`]. An absent
@@ -59,7 +60,7 @@
 //! | 44 + 20·d | 8 | `f64` | damper `d`: the law's desired force, N (NaN on the safe current) |
 //! | 52 + 20·d | 1 | `u8` | damper `d`: mode ([`OutputMode`]) |
 //! | 53 + 20·d | 1 | `u8` | damper `d`: bit 0 clipped to passive-off |
-//! | 54 + 20·d | 2 | `u16` | damper `d`: fault bits, bit `s` = signal `s` invalid, bit 5 = bad `dt` |
+//! | 54 + 20·d | 2 | `u16` | damper `d`: fault bits, bit `s` = signal `s` invalid, bit 6 = bad `dt` |
 //! | 116 | 20 | | trailer (tag, CRC) |
 //!
 //! ## Use from a HIL client (the vehicle simulator)
@@ -106,8 +107,9 @@ use crate::auth::{Authenticator, TAG_LEN};
 
 /// Frame magic, the first four bytes.
 pub const MAGIC: [u8; 4] = *b"MRTE";
-/// Protocol version this module speaks (1 had no session and no tag).
-pub const VERSION: u8 = 2;
+/// Protocol version this module speaks (1 had no session and no tag; 2 had five signals per
+/// damper, no bogie acceleration, and the bad-`dt` fault at bit 5).
+pub const VERSION: u8 = 3;
 /// Number of dampers in a frame (the vehicle's ll, lr, tl, tr).
 pub const DAMPERS: usize = 4;
 /// Header length, bytes.
@@ -122,7 +124,7 @@ pub const COMMAND_FRAME_LEN: usize =
 /// The longest frame, bytes (buffer size for either type).
 pub const MAX_FRAME_LEN: usize = SENSOR_FRAME_LEN;
 
-const SIGNALS: usize = 5;
+const SIGNALS: usize = 6;
 const SENSOR_DAMPER_STRIDE: usize = 8 * SIGNALS;
 const COMMAND_DAMPER_STRIDE: usize = 20;
 
@@ -159,6 +161,8 @@ pub enum Field {
     BodyAcceleration(u8),
     /// Bogie velocity at a damper.
     BogieVelocity(u8),
+    /// Bogie acceleration at a damper.
+    BogieAcceleration(u8),
     /// Commanded current of a damper.
     Current(u8),
     /// Desired force of a damper.
@@ -168,7 +172,7 @@ pub enum Field {
 }
 
 impl Field {
-    /// The sensor field of signal `s` (0..5, as the validity mask) of damper `d`.
+    /// The sensor field of signal `s` (0..6, as the validity mask) of damper `d`.
     const fn sensor(signal: usize, damper: usize) -> Self {
         let d = damper as u8;
         match signal {
@@ -176,7 +180,8 @@ impl Field {
             1 => Self::Force(d),
             2 => Self::BodyVelocity(d),
             3 => Self::BodyAcceleration(d),
-            _ => Self::BogieVelocity(d),
+            4 => Self::BogieVelocity(d),
+            _ => Self::BogieAcceleration(d),
         }
     }
 }
@@ -189,6 +194,7 @@ impl fmt::Display for Field {
             Self::BodyVelocity(d) => ("body_velocity", d),
             Self::BodyAcceleration(d) => ("body_acceleration", d),
             Self::BogieVelocity(d) => ("bogie_velocity", d),
+            Self::BogieAcceleration(d) => ("bogie_acceleration", d),
             Self::Current(d) => ("current", d),
             Self::DesiredForce(d) => ("desired_force", d),
             Self::Mode(d) => ("mode", d),
@@ -392,7 +398,7 @@ pub struct Sessioned<F> {
     pub frame: F,
 }
 
-/// A sensor frame: sequence number, timestamp and the five signals of each damper.
+/// A sensor frame: sequence number, timestamp and the six signals of each damper.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SensorFrame {
     /// Sender's sequence number.
@@ -410,6 +416,7 @@ fn signal_slots(signals: &DamperSignals<f64>) -> [Option<f64>; SIGNALS] {
         signals.body_velocity,
         signals.body_acceleration,
         signals.bogie_velocity,
+        signals.bogie_acceleration,
     ]
 }
 
@@ -473,6 +480,7 @@ impl SensorFrame {
                 body_velocity: value(2),
                 body_acceleration: value(3),
                 bogie_velocity: value(4),
+                bogie_acceleration: value(5),
             };
         }
         Ok(Sessioned { session: header.session, frame })
@@ -585,8 +593,9 @@ pub struct DamperOutput {
     /// Whether a non-dissipative demand was clipped to passive-off.
     pub clipped: bool,
     /// Fault bits: bit `s` = signal `s` (displacement, force, body velocity, body acceleration,
-    /// bogie velocity) invalid this tick — flagged by the controller, or, used by the law or not,
-    /// present but non-finite or outside its fail-safe limits — bit 5 = bad `dt`.
+    /// bogie velocity, bogie acceleration) invalid this tick — flagged by the controller, or, used
+    /// by the law or not, present but non-finite or outside its fail-safe limits — bit 6 = bad
+    /// `dt`.
     pub faults: u16,
 }
 

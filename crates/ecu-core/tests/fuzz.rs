@@ -55,6 +55,7 @@ fn signals(k: u64) -> [DamperSignals<f64>; DAMPERS] {
             body_velocity: Some(0.02 * p.cos()),
             body_acceleration: Some(-0.02 * w * p.sin()),
             bogie_velocity: Some(0.03 * p.cos()),
+            bogie_acceleration: Some(-0.5 * w * p.sin()),
         }
     })
 }
@@ -276,14 +277,14 @@ proptest! {
     fn any_valid_frame_round_trips(
         sequence in any::<u32>(),
         session in any::<u32>(),
-        values in proptest::collection::vec(proptest::option::of(any::<f64>()), 20),
+        values in proptest::collection::vec(proptest::option::of(any::<f64>()), 24),
     ) {
         let mut frame = SensorFrame::new(sequence, u64::from(sequence));
         for (d, signals) in frame.dampers.iter_mut().enumerate() {
-            let v = &values[5 * d..5 * d + 5];
+            let v = &values[6 * d..6 * d + 6];
             *signals = DamperSignals {
                 displacement: v[0], force: v[1], body_velocity: v[2],
-                body_acceleration: v[3], bogie_velocity: v[4],
+                body_acceleration: v[3], bogie_velocity: v[4], bogie_acceleration: v[5],
             };
         }
         let auth = Authenticator::new(&[3; 32]).unwrap();
@@ -291,7 +292,8 @@ proptest! {
         let back = SensorFrame::decode_unchecked(&bytes, &auth).unwrap();
         prop_assert_eq!(back.session, session);
         let bits = |f: &SensorFrame| f.dampers.map(|s| [s.displacement, s.force, s.body_velocity,
-            s.body_acceleration, s.bogie_velocity].map(|v| v.map(f64::to_bits)));
+            s.body_acceleration, s.bogie_velocity, s.bogie_acceleration]
+            .map(|v| v.map(f64::to_bits)));
         prop_assert_eq!(bits(&back.frame), bits(&frame));
     }
 }

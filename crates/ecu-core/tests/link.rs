@@ -89,7 +89,7 @@ fn without_a_key_any_frame_after_a_silence_is_accepted() {
 }
 
 /// The window remembers the last `RETIRED_SESSIONS` sessions: older ones are forgotten (the
-/// documented limit of protocol version 2, docs/physics.md §11.3).
+/// documented limit of protocol version 3, docs/physics.md §11.3).
 #[test]
 fn the_last_retired_sessions_are_remembered_and_older_ones_forgotten() {
     use ecu_core::link::RETIRED_SESSIONS;

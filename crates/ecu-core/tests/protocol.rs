@@ -17,6 +17,7 @@ fn sensor_frame() -> SensorFrame {
             body_velocity: Some(-0.0),
             body_acceleration: Some(f64::MIN_POSITIVE / 3.0), // subnormal
             bogie_velocity: if d == 2.0 { None } else { Some(0.1 / 3.0) },
+            bogie_acceleration: if d == 1.0 { None } else { Some(-2.5 * (d + 1.0)) },
         };
     }
     frame.dampers[3].force = None;
@@ -63,8 +64,15 @@ fn bits(frame: &SensorFrame) -> Vec<Option<u64>> {
         .dampers
         .iter()
         .flat_map(|s| {
-            [s.displacement, s.force, s.body_velocity, s.body_acceleration, s.bogie_velocity]
-                .map(|v| v.map(f64::to_bits))
+            [
+                s.displacement,
+                s.force,
+                s.body_velocity,
+                s.body_acceleration,
+                s.bogie_velocity,
+                s.bogie_acceleration,
+            ]
+            .map(|v| v.map(f64::to_bits))
         })
         .collect()
 }
@@ -81,27 +89,30 @@ fn sensor_frame_layout_matches_the_documented_table() {
     let mut buf = [0u8; 256];
     let bytes = frame.encode(SESSION, &none(), &mut buf).unwrap();
     assert_eq!(bytes.len(), SENSOR_FRAME_LEN);
-    assert_eq!(SENSOR_FRAME_LEN, 208);
+    assert_eq!(SENSOR_FRAME_LEN, 240);
     assert_eq!(&bytes[..4], &MAGIC);
-    assert_eq!(bytes[4], 2);
+    assert_eq!(bytes[4], 3);
     assert_eq!(bytes[5], 1);
-    assert_eq!(u16::from_le_bytes([bytes[6], bytes[7]]), 208);
+    assert_eq!(u16::from_le_bytes([bytes[6], bytes[7]]), 240);
     assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()), SESSION);
     assert_eq!(u32::from_le_bytes(bytes[12..16].try_into().unwrap()), 0xDEAD_BEEF);
     assert_eq!(u64::from_le_bytes(bytes[16..24].try_into().unwrap()), 1_234_567_890_123);
     let mask = u32::from_le_bytes(bytes[24..28].try_into().unwrap());
-    // All 20 signals present except bogie velocity of damper 2 (bit 8·2+4) and force of damper 3.
-    assert_eq!(mask, 0x1F1F_1F1F & !(1 << 20) & !(1 << 25));
+    // All 24 signals present except bogie acceleration of damper 1 (bit 8·1+5), bogie velocity
+    // of damper 2 (bit 8·2+4) and force of damper 3 (bit 8·3+1).
+    assert_eq!(mask, 0x3F3F_3F3F & !(1 << 13) & !(1 << 20) & !(1 << 25));
     let f64_at = |o: usize| f64::from_le_bytes(bytes[o..o + 8].try_into().unwrap());
     for d in 0..4 {
         let s = frame.dampers[d];
-        assert_eq!(f64_at(28 + 40 * d).to_bits(), s.displacement.unwrap().to_bits());
-        assert_eq!(f64_at(44 + 40 * d).to_bits(), (-0.0f64).to_bits());
+        assert_eq!(f64_at(28 + 48 * d).to_bits(), s.displacement.unwrap().to_bits());
+        assert_eq!(f64_at(44 + 48 * d).to_bits(), (-0.0f64).to_bits());
     }
-    assert_eq!(f64_at(36 + 40 * 2), -1234.5678 * 3.0);
-    assert_eq!(f64_at(60 + 40 * 2), 0.0, "absent signals are sent as 0.0");
-    assert_eq!(&bytes[188..204], &[0u8; TAG_LEN], "no key: zero tag");
-    assert_eq!(u32::from_le_bytes(bytes[204..208].try_into().unwrap()), crc32(&bytes[..204]));
+    assert_eq!(f64_at(36 + 48 * 2), -1234.5678 * 3.0);
+    assert_eq!(f64_at(60 + 48 * 2), 0.0, "absent signals are sent as 0.0");
+    assert_eq!(f64_at(68 + 48 * 3), -10.0, "bogie acceleration of damper 3");
+    assert_eq!(f64_at(68 + 48), 0.0, "absent signals are sent as 0.0");
+    assert_eq!(&bytes[220..236], &[0u8; TAG_LEN], "no key: zero tag");
+    assert_eq!(u32::from_le_bytes(bytes[236..240].try_into().unwrap()), crc32(&bytes[..236]));
     assert_eq!(peek_frame(bytes), Some((MessageType::Sensor, SENSOR_FRAME_LEN)));
 }
 
@@ -179,6 +190,8 @@ fn sensor_frame_round_trips_bit_exactly() {
     assert_eq!(bits(&back), bits(&frame));
     assert_eq!(back.dampers[2].bogie_velocity, None);
     assert_eq!(back.dampers[3].force, None);
+    assert_eq!(back.dampers[1].bogie_acceleration, None);
+    assert_eq!(back.dampers[0].bogie_acceleration, Some(-2.5));
 }
 
 #[test]
@@ -249,13 +262,13 @@ fn every_decode_error_is_typed() {
     long.push(0);
     assert_eq!(
         SensorFrame::decode(&long, &none()),
-        Err(DecodeError::WrongLength { len: 209, expected: SENSOR_FRAME_LEN })
+        Err(DecodeError::WrongLength { len: 241, expected: SENSOR_FRAME_LEN })
     );
     let mut bad = good.clone();
     bad[6] = 100;
     assert_eq!(
         SensorFrame::decode(&bad, &none()),
-        Err(DecodeError::WrongLength { len: 100, expected: 208 })
+        Err(DecodeError::WrongLength { len: 100, expected: 240 })
     );
     let mut bad = good.clone();
     bad[0] = b'X';
@@ -277,16 +290,16 @@ fn every_decode_error_is_typed() {
     bad[100] ^= 0x10;
     assert!(matches!(SensorFrame::decode(&bad, &none()), Err(DecodeError::BadCrc { .. })));
 
-    // A NaN force of damper 2 at offset 36 + 40·2, an infinite bogie velocity of damper 3.
+    // A NaN force of damper 2 at offset 36 + 48·2, an infinite bogie velocity of damper 3.
     let mut bad = good.clone();
-    bad[116..124].copy_from_slice(&f64::NAN.to_le_bytes());
+    bad[132..140].copy_from_slice(&f64::NAN.to_le_bytes());
     reseal(&mut bad);
     assert_eq!(SensorFrame::decode(&bad, &none()), Err(DecodeError::NonFinite(Field::Force(2))));
     let lenient = SensorFrame::decode_unchecked(&bad, &none()).unwrap().frame;
     assert!(lenient.dampers[2].force.unwrap().is_nan());
     assert_eq!(lenient.first_non_finite(), Some(Field::Force(2)));
     let mut bad = good.clone();
-    bad[180..188].copy_from_slice(&f64::INFINITY.to_le_bytes());
+    bad[204..212].copy_from_slice(&f64::INFINITY.to_le_bytes());
     reseal(&mut bad);
     assert_eq!(
         SensorFrame::decode(&bad, &none()),
@@ -294,7 +307,7 @@ fn every_decode_error_is_typed() {
     );
     // A NaN in an absent slot is not a value.
     let mut absent = good.clone();
-    absent[60 + 80..68 + 80].copy_from_slice(&f64::NAN.to_le_bytes());
+    absent[60 + 96..68 + 96].copy_from_slice(&f64::NAN.to_le_bytes());
     reseal(&mut absent);
     assert!(SensorFrame::decode(&absent, &none()).is_ok());
 

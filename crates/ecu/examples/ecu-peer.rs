@@ -49,6 +49,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 body_velocity: Some(0.02 * (w * t + p).cos()),
                 body_acceleration: Some(-0.02 * w * (w * t + p).sin()),
                 bogie_velocity: Some(0.03 * (w * t + p).cos()),
+                bogie_acceleration: Some(-0.03 * w * (w * t + p).sin()),
             }
         });
         sent_at[k as usize] = Instant::now();

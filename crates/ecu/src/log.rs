@@ -202,6 +202,7 @@ struct SensorDamper {
     body_velocity: Option<f64>,
     body_acceleration: Option<f64>,
     bogie_velocity: Option<f64>,
+    bogie_acceleration: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -276,6 +277,7 @@ impl Writer {
                     "body_velocity": number("car-body lateral velocity at the damper, m/s"),
                     "body_acceleration": number("car-body lateral acceleration at the damper, m/s^2"),
                     "bogie_velocity": number("bogie lateral velocity at the damper, m/s"),
+                    "bogie_acceleration": number("bogie lateral acceleration at the damper, m/s^2"),
                 }}),
                 json!({
                     "sequence": { "type": "integer" },
@@ -291,7 +293,7 @@ impl Writer {
                 json!({ "type": "object", "properties": {
                     "current": { "type": "number", "description": "coil current, A" },
                     "mode": { "type": "integer", "description": "0 force feedback, 1 observer, 2 observer takeover, 3 safe current, 4 link safe" },
-                    "faults": { "type": "integer", "description": "bit s: signal s flagged (x, f, body v, body a, bogie v), bit 5: dt" },
+                    "faults": { "type": "integer", "description": "bit s: signal s flagged (x, f, body v, body a, bogie v, bogie a), bit 6: dt" },
                 }}),
                 json!({
                     "session": { "type": "integer", "description": "the ECU's session" },
@@ -357,6 +359,7 @@ impl Writer {
                             body_velocity: s.body_velocity.and_then(finite),
                             body_acceleration: s.body_acceleration.and_then(finite),
                             bogie_velocity: s.bogie_velocity.and_then(finite),
+                            bogie_acceleration: s.bogie_acceleration.and_then(finite),
                         }),
                     };
                     self.mcap.write(self.sensors, time_ns, frame.timestamp_ns, &message)?;

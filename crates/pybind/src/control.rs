@@ -284,6 +284,8 @@ fn signals_at(
         body_velocity: at(body_velocity),
         body_acceleration: at(body_acceleration),
         bogie_velocity: at(bogie_velocity),
+        // Only the LQG reads it, and it needs the vehicle's four dampers, not this one.
+        bogie_acceleration: None,
     }
 }
 
@@ -501,8 +503,15 @@ impl Controller {
     ) -> PyResult<Command> {
         require_positive("dt", dt, "s")?;
         let mut frame = Frame::new(dt);
-        frame.dampers[0] =
-            DamperSignals { displacement, force, body_velocity, body_acceleration, bogie_velocity };
+        frame.dampers[0] = DamperSignals {
+            displacement,
+            force,
+            body_velocity,
+            body_acceleration,
+            bogie_velocity,
+            // Only the LQG reads it, and it needs the vehicle's four dampers, not this one.
+            bogie_acceleration: None,
+        };
         let [command] = self.lock().tick(&frame);
         Ok(Command::from(&command))
     }

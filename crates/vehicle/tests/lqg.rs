@@ -66,14 +66,21 @@ impl Plant {
     }
 }
 
-/// What the sensors read at a tick: the strokes now and the body accelerations of the previous
-/// tick (the closed loop's one step of latency), per truck.
-fn measure(model: &DesignModel, x: &State, previous: &(State, [f64; 2])) -> [f64; 4] {
+/// The previous tick's state, truck forces and wheelset displacements.
+type Previous = (State, [f64; 2], [f64; 4]);
+
+/// What the sensors read at a tick: the strokes now and the body and truck accelerations of the
+/// previous tick (the closed loop's one step of latency), per truck.
+fn measure(model: &DesignModel, x: &State, previous: &Previous) -> [f64; LQG_MEASUREMENTS] {
     let stroke = mul(&model.stroke, x);
     let (ca, da) = &model.body_acceleration;
-    let (xp, up) = previous;
-    let a: Vec<f64> = mul(ca, xp).iter().zip(mul(da, up)).map(|(a, b)| a + b).collect();
-    [stroke[0], stroke[1], a[0], a[1]]
+    let (cb, db, gb) = &model.truck_acceleration;
+    let (xp, up, wp) = previous;
+    let sum =
+        |a: Vec<f64>, b: Vec<f64>| -> Vec<f64> { a.iter().zip(b).map(|(a, b)| a + b).collect() };
+    let a = sum(mul(ca, xp), mul(da, up));
+    let b = sum(sum(mul(cb, xp), mul(db, up)), mul(gb, wp));
+    [stroke[0], stroke[1], a[0], a[1], b[0], b[1]]
 }
 
 /// A standard normal sample (Box–Muller).
@@ -106,7 +113,7 @@ fn kalman_estimate_converges_on_the_noise_free_linear_plant() {
     let initial_error = norm(&x);
     let plant = Plant::new(&d.model);
     let mut estimator = LqgEstimator::<f64>::default();
-    let mut previous = (x, [0.0; 2]);
+    let mut previous = (x, [0.0; 2], [0.0; 4]);
     let mut worst_late = 0.0f64;
     for k in 0..40_000 {
         let t = k as f64 * DT;
@@ -118,7 +125,7 @@ fn kalman_estimate_converges_on_the_noise_free_linear_plant() {
         }
         let u = [1.5e3 * (7.0 * t).sin(), -1e3 * (3.0 * t).cos()];
         estimator.hold(u);
-        previous = (x, u);
+        previous = (x, u, [0.0; 4]);
         plant.tick(&mut x, &u, &[0.0; 4], 4);
     }
     assert!(worst_late < 1e-6 * initial_error, "error {worst_late:e} of {initial_error:e}");
@@ -195,6 +202,7 @@ fn f32_tick_matches_f64() {
             s.displacement = Some(0.004 * (6.0 * t + phase).sin() + 0.001 * (31.0 * t).sin());
             s.body_acceleration = Some(0.3 * (6.0 * t + phase).cos() + 0.1 * (50.0 * t).sin());
             s.force = Some(800.0 * (6.0 * t + phase + 0.3).cos());
+            s.bogie_acceleration = Some(2.0 * (6.0 * t + phase).cos() + 1.5 * (70.0 * t).sin());
         }
         let narrow_frame = Frame::<f32, 4> {
             dt: DT as f32,
@@ -204,6 +212,7 @@ fn f32_tick_matches_f64() {
                 body_velocity: None,
                 body_acceleration: s.body_acceleration.map(|v| v as f32),
                 bogie_velocity: None,
+                bogie_acceleration: s.bogie_acceleration.map(|v| v as f32),
             }),
         };
         let a = wide.tick(&frame);

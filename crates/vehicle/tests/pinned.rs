@@ -73,6 +73,8 @@ fn noisy_sensors_give_the_pinned_csv() {
             force_n: 5.0,
             velocity_m_s: 1e-3,
             acceleration_m_s2: 1e-2,
+            // Drawn last for each damper: a deviation would shift every later draw (0 draws none).
+            bogie_acceleration_m_s2: 0.0,
         },
         ..five_seconds(Suspension::preset("clipped-nsv").unwrap())
     };

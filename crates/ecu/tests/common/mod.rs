@@ -27,6 +27,7 @@ pub fn signals(k: u64) -> [DamperSignals<f64>; 4] {
             body_velocity: Some(0.02 * (w * t + p + 0.4).cos()),
             body_acceleration: Some(-0.02 * w * (w * t + p + 0.4).sin()),
             bogie_velocity: Some(0.03 * (w * t + p - 0.2).cos()),
+            bogie_acceleration: Some(-0.03 * w * (w * t + p - 0.2).sin()),
         }
     })
 }

@@ -31,7 +31,8 @@ pub fn design_state(state: &LateralState) -> [f64; LQG_STATES] {
 /// accelerations over the trucks `a = ÿ_c ± l φ̈_c`, the damper strokes `Δ` and the truck forces
 /// `u` (the pair's sum). Noise: each wheelset's lateral displacement white with deviation `σ_w`
 /// per tick (the rails it follows, through the primary suspension), the mean of each truck's two
-/// LVDTs with `σ_Δ / √2` and of its two body accelerometers with `σ_a / √2`.
+/// LVDTs with `σ_Δ / √2`, of its two body accelerometers with `σ_a / √2` and of its two bogie
+/// accelerometers with `σ_b / √2` (`docs/physics.md` §13.2).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LqgWeights {
@@ -48,6 +49,9 @@ pub struct LqgWeights {
     pub displacement_noise_m: f64,
     /// Body accelerometer noise `σ_a`, m/s² (default 0.05 m/s²).
     pub acceleration_noise_m_s2: f64,
+    /// Bogie (truck-frame) accelerometer noise `σ_b`, m/s² (default 0.1 m/s²: a wider-range
+    /// sensor than the body's, `docs/physics.md` §13.2).
+    pub bogie_acceleration_noise_m_s2: f64,
 }
 
 impl Default for LqgWeights {
@@ -59,6 +63,7 @@ impl Default for LqgWeights {
             wheelset_displacement_m: 1e-3,
             displacement_noise_m: 1e-4,
             acceleration_noise_m_s2: 0.05,
+            bogie_acceleration_noise_m_s2: 0.1,
         }
     }
 }
@@ -73,6 +78,7 @@ impl LqgWeights {
             ("lqg.wheelset_displacement_m", self.wheelset_displacement_m),
             ("lqg.displacement_noise_m", self.displacement_noise_m),
             ("lqg.acceleration_noise_m_s2", self.acceleration_noise_m_s2),
+            ("lqg.bogie_acceleration_noise_m_s2", self.bogie_acceleration_noise_m_s2),
         ] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(LqgError::Invalid { field, value, requirement: "finite and > 0" });
@@ -134,6 +140,10 @@ pub struct DesignModel {
     pub stroke: DMatrix<f64>,
     /// Body accelerations at the secondary suspension `[a_l, a_t] = C_a x + D_a u`.
     pub body_acceleration: (DMatrix<f64>, DMatrix<f64>),
+    /// Truck (frame) lateral accelerations `[ÿ_t1, ÿ_t2] = C_b x + D_b u + G_b y_w`: the rows of
+    /// `A`, `B` and `G` of the truck lateral velocities (the wheelsets reach the trucks directly,
+    /// through the primary suspension).
+    pub truck_acceleration: (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>),
     /// Floor lateral accelerations over the trucks `ÿ_c ± l φ̈_c = C_f x + D_f u`.
     pub floor_acceleration: (DMatrix<f64>, DMatrix<f64>),
 }
@@ -212,7 +222,18 @@ impl DesignModel {
             linear_map(LQG_STATES, 2, |x| body_point(x, &zero_u, false)),
             linear_map(LQG_INPUTS, 2, |u| body_point(&zero_x, u, false)),
         );
-        Ok(Self { a, b, disturbance, stroke, body_acceleration, floor_acceleration })
+        let truck_rows =
+            |m: &DMatrix<f64>| m.select_rows(dof::TRUCK_LATERAL.map(|i| DESIGN_DOFS + i).iter());
+        let truck_acceleration = (truck_rows(&a), truck_rows(&b), truck_rows(&disturbance));
+        Ok(Self {
+            a,
+            b,
+            disturbance,
+            stroke,
+            body_acceleration,
+            truck_acceleration,
+            floor_acceleration,
+        })
     }
 
     /// The zero-order-hold discretisation over `dt` (s): `Φ = e^{A Δt}`, `Γ = ∫₀^Δt e^{A s} ds B`
@@ -261,6 +282,12 @@ pub struct LqgDesign {
     pub filter_riccati: DMatrix<f64>,
     /// The process-noise covariance per tick `Γ_w σ_w² Γ_wᵀ`.
     pub process_noise: DMatrix<f64>,
+    /// The measurement-noise covariance `V` (the sensors' and the last tick's wheelset
+    /// displacements' share of the accelerometer rows, `docs/physics.md` §13.2).
+    pub measurement_noise: DMatrix<f64>,
+    /// The correlation `M = E w_{k−1} v_kᵀ` of the process noise that moved `x_k` and the
+    /// measurement noise of tick `k`.
+    pub noise_correlation: DMatrix<f64>,
 }
 
 fn rows<const R: usize, const C: usize>(m: &DMatrix<f64>) -> [[f64; C]; R] {
@@ -301,26 +328,40 @@ pub fn design(
     let r = dz.transpose() * &wz * &dz + wu;
     let (control_riccati, k) = dare(phi, gamma, &q, &r, &n)?;
 
-    // Kalman filter: the accelerometers read the previous tick, C_a x_{k−1} + D_a u_{k−1} =
-    // C_a Φ⁻¹ x_k + (D_a − C_a Φ⁻¹ Γ) u_{k−1}.
+    // Kalman filter. The accelerometers (body, then truck) read the previous tick,
+    // C x_{k−1} + D u_{k−1} + G w_{k−1} with x_{k−1} = Φ⁻¹ (x_k − Γ u_{k−1} − Γ_w w_{k−1}):
+    // C Φ⁻¹ x_k + (D − C Φ⁻¹ Γ) u_{k−1} + (G − C Φ⁻¹ Γ_w) w_{k−1}, the last term a measurement
+    // noise correlated with the process noise Γ_w w_{k−1} that moved x_k.
     let phi_inverse = phi.clone().try_inverse().ok_or(RiccatiError::Singular("Φ"))?;
-    let (ca, da) = &model.body_acceleration;
-    let delayed = ca * &phi_inverse;
-    let mut c = DMatrix::zeros(LQG_MEASUREMENTS, LQG_STATES);
-    c.view_mut((0, 0), (2, LQG_STATES)).copy_from(&model.stroke);
-    c.view_mut((2, 0), (2, LQG_STATES)).copy_from(&delayed);
-    let mut d = DMatrix::zeros(LQG_MEASUREMENTS, LQG_INPUTS);
-    d.view_mut((2, 0), (2, LQG_INPUTS)).copy_from(&(da - &delayed * gamma));
-    let pair = |sigma: f64| sigma * sigma / 2.0;
-    let v = DMatrix::from_diagonal(&DVector::from_vec(vec![
-        pair(weights.displacement_noise_m),
-        pair(weights.displacement_noise_m),
-        pair(weights.acceleration_noise_m_s2),
-        pair(weights.acceleration_noise_m_s2),
-    ]));
     let gw = &discrete.disturbance;
-    let process_noise = gw * gw.transpose() * weights.wheelset_displacement_m.powi(2);
-    let (filter_riccati, l) = kalman(phi, &c, &process_noise, &v)?;
+    let (ca, da) = &model.body_acceleration;
+    let (cb, db, gb) = &model.truck_acceleration;
+    let mut c = DMatrix::zeros(LQG_MEASUREMENTS, LQG_STATES);
+    let mut d = DMatrix::zeros(LQG_MEASUREMENTS, LQG_INPUTS);
+    let mut e = DMatrix::zeros(LQG_MEASUREMENTS, gw.ncols());
+    c.view_mut((0, 0), (2, LQG_STATES)).copy_from(&model.stroke);
+    for (row, (cs, ds, gs)) in [(2, (ca, da, None)), (4, (cb, db, Some(gb)))] {
+        let delayed = cs * &phi_inverse;
+        c.view_mut((row, 0), (2, LQG_STATES)).copy_from(&delayed);
+        d.view_mut((row, 0), (2, LQG_INPUTS)).copy_from(&(ds - &delayed * gamma));
+        let direct = gs.cloned().unwrap_or_else(|| DMatrix::zeros(2, gw.ncols()));
+        e.view_mut((row, 0), (2, gw.ncols())).copy_from(&(direct - &delayed * gw));
+    }
+    let pair = |sigma: f64| sigma * sigma / 2.0;
+    let sensors = DMatrix::from_diagonal(&DVector::from_vec(vec![
+        pair(weights.displacement_noise_m),
+        pair(weights.displacement_noise_m),
+        pair(weights.acceleration_noise_m_s2),
+        pair(weights.acceleration_noise_m_s2),
+        pair(weights.bogie_acceleration_noise_m_s2),
+        pair(weights.bogie_acceleration_noise_m_s2),
+    ]));
+    let wheelsets = weights.wheelset_displacement_m.powi(2);
+    let process_noise = gw * gw.transpose() * wheelsets;
+    let measurement_noise = sensors + &e * e.transpose() * wheelsets;
+    let noise_correlation = gw * e.transpose() * wheelsets;
+    let (filter_riccati, l) =
+        kalman(phi, &c, &process_noise, &measurement_noise, &noise_correlation)?;
 
     let increment = phi - DMatrix::<f64>::identity(LQG_STATES, LQG_STATES);
     let gains = LqgGains {
@@ -332,5 +373,14 @@ pub fn design(
         kalman_gain: rows(&l),
         feedback: rows(&k),
     };
-    Ok(LqgDesign { gains, model, discrete, control_riccati, filter_riccati, process_noise })
+    Ok(LqgDesign {
+        gains,
+        model,
+        discrete,
+        control_riccati,
+        filter_riccati,
+        process_noise,
+        measurement_noise,
+        noise_correlation,
+    })
 }

@@ -119,20 +119,36 @@ fn doubling(
     Err(RiccatiError::NotConverged { equation: "doubling iteration", residual: change })
 }
 
-/// The steady-state Kalman filter of `x⁺ = A x + w`, `y = C x + v` (`E wwᵀ = W`, `E vvᵀ = V`):
-/// the a-priori covariance `P` (the dual DARE `P = A P Aᵀ − A P Cᵀ (C P Cᵀ + V)⁻¹ C P Aᵀ + W`)
-/// and the measurement-update gain `L = P Cᵀ (C P Cᵀ + V)⁻¹` (`x̂ = x̂⁻ + L (y − C x̂⁻)`).
+/// The steady-state Kalman filter of `x_k = A x_{k−1} + w_{k−1}`, `y_k = C x_k + v_k`
+/// (`E wwᵀ = W`, `E vvᵀ = V`, white) with a measurement noise correlated with the process noise
+/// of the step before it, `E w_{k−1} v_kᵀ = M` (a sampled accelerometer that reads the disturbance
+/// which moved `x_k`; `M = 0` is the usual filter): the a-priori covariance `P` and the
+/// measurement-update gain `L = (P Cᵀ + M)(C P Cᵀ + V + C M + Mᵀ Cᵀ)⁻¹`
+/// (`x̂ = x̂⁻ + L (y − C x̂⁻)`; D. Simon, *Optimal State Estimation*, Wiley 2006, §7.1).
+///
+/// Solved as the one-step predictor of the posterior: `x_k` is measured by `y_{k+1} = C A x_k +
+/// (C w_k + v_{k+1})`, whose noise is correlated with `w_k` at the same step (`S = W Cᵀ + M`,
+/// variance `C W Cᵀ + V + C M + Mᵀ Cᵀ`), so the a-posteriori covariance `P⁺` is the stabilising
+/// solution of the dual DARE with that cross term, and `P = A P⁺ Aᵀ + W`.
 pub fn kalman(
     a: &DMatrix<f64>,
     c: &DMatrix<f64>,
     w: &DMatrix<f64>,
     v: &DMatrix<f64>,
+    m: &DMatrix<f64>,
 ) -> Result<(DMatrix<f64>, DMatrix<f64>), RiccatiError> {
-    let cross = DMatrix::zeros(a.nrows(), c.nrows());
-    let (p, _) = dare(&a.transpose(), &c.transpose(), w, v, &cross)?;
-    let innovation = c * &p * c.transpose() + v;
-    let gain =
-        innovation.lu().solve(&(c * &p)).ok_or(RiccatiError::Singular("C P Cᵀ + V"))?.transpose();
+    let h = c * a;
+    let cm = c * m;
+    let predictor_noise = symmetric(c * w * c.transpose() + v + &cm + cm.transpose());
+    let cross = w * c.transpose() + m;
+    let (posterior, _) = dare(&a.transpose(), &h.transpose(), w, &predictor_noise, &cross)?;
+    let p = symmetric(a * posterior * a.transpose() + w);
+    let innovation = c * &p * c.transpose() + v + &cm + cm.transpose();
+    let gain = innovation
+        .lu()
+        .solve(&(c * &p + m.transpose()))
+        .ok_or(RiccatiError::Singular("C P Cᵀ + V + C M + Mᵀ Cᵀ"))?
+        .transpose();
     Ok((p, gain))
 }
 
@@ -218,7 +234,8 @@ mod tests {
         let closed = &a - &b * &k;
         assert!(closed.complex_eigenvalues().iter().all(|l| l.norm() < 1.0));
         let c = DMatrix::from_row_slice(1, 2, &[1.0, 0.0]);
-        let (p, l) = kalman(&a, &c, &(&b * b.transpose()), &scalar(1e-6)).unwrap();
+        let (p, l) =
+            kalman(&a, &c, &(&b * b.transpose()), &scalar(1e-6), &DMatrix::zeros(2, 1)).unwrap();
         let error = (DMatrix::identity(2, 2) - &l * &c) * &a;
         assert!(error.complex_eigenvalues().iter().all(|l| l.norm() < 1.0));
         let residual = &a * &p * a.transpose()
@@ -231,6 +248,37 @@ mod tests {
             + &b * b.transpose()
             - &p;
         assert!(residual.norm() <= 1e-9 * p.norm());
+    }
+
+    /// A measurement noise correlated with the previous step's process noise (`w = G ξ`,
+    /// `v = E ξ + η`: `W = G Gᵀ`, `M = G Eᵀ`, `V = E Eᵀ + R`): the gain and covariance are the
+    /// limit of the filter's own recursion run forward from `P = W` (the time-varying filter,
+    /// `L_k = (P_k Cᵀ + M)(C P_k Cᵀ + V + C M + Mᵀ Cᵀ)⁻¹`,
+    /// `P_{k+1} = A (P_k − L_k (C P_k + Mᵀ)) Aᵀ + W`), which the doubling never iterates; and
+    /// the correlation changes the gain (so the test would see it ignored).
+    #[test]
+    fn correlated_noise_filter_is_the_limit_of_the_filter_recursion() {
+        let (w0, zeta, dt) = (std::f64::consts::TAU, 0.05, 0.02);
+        let ac = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -w0 * w0, -2.0 * zeta * w0]);
+        let a = (ac * dt).exp();
+        let g = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.3, 0.1]);
+        let e = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.8, -0.2]);
+        let r = DMatrix::from_row_slice(2, 2, &[1e-4, 0.0, 0.0, 4e-2]);
+        let c = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, -w0 * w0, -2.0 * zeta * w0]);
+        let (w, m, v) = (&g * g.transpose(), &g * e.transpose(), &e * e.transpose() + &r);
+        let (p, l) = kalman(&a, &c, &w, &v, &m).unwrap();
+        let mut pk = w.clone();
+        let mut lk = DMatrix::zeros(2, 2);
+        for _ in 0..20_000 {
+            let innovation =
+                &c * &pk * c.transpose() + &v + &c * &m + m.transpose() * c.transpose();
+            lk = (&pk * c.transpose() + &m) * innovation.try_inverse().unwrap();
+            pk = &a * (&pk - &lk * (&c * &pk + m.transpose())) * a.transpose() + &w;
+        }
+        assert!((&p - &pk).norm() <= 1e-9 * pk.norm(), "P {p} vs {pk}");
+        assert!((&l - &lk).norm() <= 1e-9 * lk.norm(), "L {l} vs {lk}");
+        let (_, uncorrelated) = kalman(&a, &c, &w, &v, &DMatrix::zeros(2, 2)).unwrap();
+        assert!((&uncorrelated - &l).norm() > 0.05 * l.norm(), "the correlation matters");
     }
 
     /// The scalar Lyapunov equation `p = a² p + w` is `p = w / (1 − a²)`; an unstable `a` is an

@@ -99,10 +99,15 @@ struct Noise {
 
 impl Noise {
     fn new(config: SensorNoise) -> Self {
-        let silent =
-            [config.displacement_m, config.force_n, config.velocity_m_s, config.acceleration_m_s2]
-                .iter()
-                .all(|&deviation| deviation == 0.0);
+        let silent = [
+            config.displacement_m,
+            config.force_n,
+            config.velocity_m_s,
+            config.acceleration_m_s2,
+            config.bogie_acceleration_m_s2,
+        ]
+        .iter()
+        .all(|&deviation| deviation == 0.0);
         Self { rng: ChaCha8Rng::seed_from_u64(config.seed), config, silent }
     }
 
@@ -117,7 +122,8 @@ impl Noise {
     }
 
     /// Adds noise to every signal present, in a fixed order (displacement, force, body velocity,
-    /// body acceleration, bogie velocity) so a seed gives the same draws on every plant.
+    /// body acceleration, bogie velocity, bogie acceleration) so a seed gives the same draws on
+    /// every plant.
     #[inline(always)]
     fn corrupt(&mut self, signals: &mut DamperSignals<f64>) {
         if self.silent {
@@ -130,6 +136,7 @@ impl Noise {
                 &mut signals.body_velocity,
                 &mut signals.body_acceleration,
                 &mut signals.bogie_velocity,
+                &mut signals.bogie_acceleration,
             ]
             .into_iter()
             .flatten()
@@ -145,6 +152,7 @@ impl Noise {
             (&mut signals.body_velocity, c.velocity_m_s),
             (&mut signals.body_acceleration, c.acceleration_m_s2),
             (&mut signals.bogie_velocity, c.velocity_m_s),
+            (&mut signals.bogie_acceleration, c.bogie_acceleration_m_s2),
         ] {
             if let Some(value) = signal {
                 *value += self.gaussian(deviation);
@@ -202,6 +210,7 @@ impl<P: Plant<N>, C: DamperController<N>, const N: usize> ClosedLoop<P, C, N> {
         let mut clipped_ticks = 0usize;
         let mut ticks = 0usize;
         let mut body_acceleration = [0.0; N];
+        let mut bogie_acceleration = [0.0; N];
 
         for n in 0..steps {
             let t = n as f64 * dt;
@@ -212,8 +221,10 @@ impl<P: Plant<N>, C: DamperController<N>, const N: usize> ClosedLoop<P, C, N> {
                 && n % steps_per_tick == 0
             {
                 // Built in place, not as `Frame::new` overwritten (a copy of every signal per tick).
-                let mut frame =
-                    Frame { dt: tick_dt, dampers: plant.sensors(&motion, &body_acceleration) };
+                let mut frame = Frame {
+                    dt: tick_dt,
+                    dampers: plant.sensors(&motion, &body_acceleration, &bogie_acceleration),
+                };
                 for (signals, force) in frame.dampers.iter_mut().zip(&damper_force) {
                     signals.force = Some(*force);
                     noise.corrupt(signals);
@@ -237,6 +248,7 @@ impl<P: Plant<N>, C: DamperController<N>, const N: usize> ClosedLoop<P, C, N> {
                 return Err(SimulationError::Diverged { time_s: t + dt });
             }
             body_acceleration = plant.body_acceleration(&outputs);
+            bogie_acceleration = plant.bogie_acceleration(&outputs);
             let end = plant.damper_motion();
             let force = plant.damper_forces(&motion, &outputs);
 

@@ -216,6 +216,9 @@ pub struct SensorNoise {
     pub velocity_m_s: f64,
     /// Body acceleration noise, m/s².
     pub acceleration_m_s2: f64,
+    /// Bogie (truck-frame) acceleration noise, m/s² (its own deviation: a bogie accelerometer
+    /// has a wider range than the body's, hence more noise).
+    pub bogie_acceleration_m_s2: f64,
 }
 
 /// Refuses a control period the controller would reject at every tick (its fail-safe accepts
@@ -255,6 +258,7 @@ impl SensorNoise {
             ("sensor_noise.force_n", self.force_n),
             ("sensor_noise.velocity_m_s", self.velocity_m_s),
             ("sensor_noise.acceleration_m_s2", self.acceleration_m_s2),
+            ("sensor_noise.bogie_acceleration_m_s2", self.bogie_acceleration_m_s2),
         ] {
             field::non_negative(name, value)?;
         }

@@ -122,6 +122,11 @@ impl Plant<1> for DamperRig<'_> {
         [self.signals.body_acceleration.map_or(0.0, |s| s[self.sample])]
     }
 
+    /// None is recorded: 0 m/s² (and [`Plant::sensors`] reports no bogie acceleration).
+    fn bogie_acceleration(&self, _: &f64) -> [f64; 1] {
+        [0.0]
+    }
+
     /// The recorded `vm` at the step's end sample.
     fn velocity_amplitude(&self, _: &[DamperMotion; 1], _: &f64) -> [f64; 1] {
         [self.signals.velocity_amplitude[self.sample]]
@@ -132,7 +137,12 @@ impl Plant<1> for DamperRig<'_> {
     }
 
     /// The displacement, and the absolute signals that were recorded (others are missing).
-    fn sensors(&self, _: &[DamperMotion; 1], _: &[f64; 1]) -> [DamperSignals<f64>; 1] {
+    fn sensors(
+        &self,
+        _: &[DamperMotion; 1],
+        _: &[f64; 1],
+        _: &[f64; 1],
+    ) -> [DamperSignals<f64>; 1] {
         let at = |s: Option<&[f64]>| s.map(|s| s[self.sample]);
         [DamperSignals {
             displacement: Some(self.signals.displacement[self.sample]),
@@ -140,6 +150,7 @@ impl Plant<1> for DamperRig<'_> {
             body_velocity: at(self.signals.body_velocity),
             body_acceleration: at(self.signals.body_acceleration),
             bogie_velocity: at(self.signals.bogie_velocity),
+            bogie_acceleration: None,
         }]
     }
 }

@@ -116,6 +116,11 @@ pub trait Plant<const N: usize> {
     /// body accelerometers of the next control tick read (one plant step of latency).
     fn body_acceleration(&self, outputs: &Self::Outputs) -> [f64; N];
 
+    /// The absolute bogie (unsprung, truck-frame) acceleration at each damper at the start of a
+    /// step, m/s²: what the bogie accelerometers of the next control tick read (the same one
+    /// plant step of latency as the body's).
+    fn bogie_acceleration(&self, outputs: &Self::Outputs) -> [f64; N];
+
     /// The velocity amplitude `vm` (m/s, `docs/physics.md` §1) each damper model sees over the
     /// step just taken, from the motion at its start and its outputs.
     fn velocity_amplitude(&self, start: &[DamperMotion; N], outputs: &Self::Outputs) -> [f64; N];
@@ -131,6 +136,7 @@ pub trait Plant<const N: usize> {
         &self,
         motion: &[DamperMotion; N],
         body_acceleration: &[f64; N],
+        bogie_acceleration: &[f64; N],
     ) -> [DamperSignals<f64>; N] {
         core::array::from_fn(|d| DamperSignals {
             displacement: Some(motion[d].displacement),
@@ -138,6 +144,7 @@ pub trait Plant<const N: usize> {
             body_velocity: Some(motion[d].body_velocity),
             body_acceleration: Some(body_acceleration[d]),
             bogie_velocity: Some(motion[d].bogie_velocity),
+            bogie_acceleration: Some(bogie_acceleration[d]),
         })
     }
 }

@@ -198,6 +198,10 @@ impl Plant<1> for QuarterCarPlant {
         [outputs.sprung_acceleration]
     }
 
+    fn bogie_acceleration(&self, outputs: &QuarterCarOutputs) -> [f64; 1] {
+        [outputs.unsprung_acceleration]
+    }
+
     fn velocity_amplitude(
         &self,
         start: &[DamperMotion; 1],

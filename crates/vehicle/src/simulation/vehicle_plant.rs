@@ -169,6 +169,13 @@ impl<W: WheelRailContact> Plant<4> for VehiclePlant<'_, W> {
         core::array::from_fn(|d| outputs.body_acceleration_at_secondary[truck_of(d)])
     }
 
+    /// The truck lateral acceleration `ÿ_t` of each damper's truck (the truck frame has no roll
+    /// in the 15-DOF model, so it is the same at the damper as at the truck centre).
+    #[inline(always)]
+    fn bogie_acceleration(&self, outputs: &LateralOutputs) -> [f64; 4] {
+        core::array::from_fn(|d| outputs.truck_acceleration[truck_of(d)])
+    }
+
     #[inline(always)]
     fn velocity_amplitude(&self, start: &[DamperMotion; 4], outputs: &LateralOutputs) -> [f64; 4] {
         let relative: [f64; 4] = core::array::from_fn(|d| {
