@@ -1,4 +1,4 @@
-//! One `mrtrain-ecu` tick without the sockets: decode a 208-byte sensor frame, link checks, the
+//! One `mrtrain-ecu` tick without the sockets: decode a 240-byte sensor frame, link checks, the
 //! controller for four dampers (default clipped NSV with force feedback, all checks on), the
 //! command frame encoded — what the ECU computes per millisecond besides `recv`/`send` and the log
 //! queue. Each iteration first encodes the next frame (sequence n, as the simulator would);

@@ -468,13 +468,14 @@ fn fault_bits_flag_every_invalid_signal_used_by_the_law_or_not() {
     frame.dampers[0].body_acceleration = Some(f64::NAN);
     frame.dampers[1].bogie_velocity = Some(f64::INFINITY);
     frame.dampers[2].body_velocity = Some(1e3); // outside ±2 m/s
+    frame.dampers[3].bogie_acceleration = Some(-250.0); // outside ±100 m/s²
     let mut buf = [0u8; SENSOR_FRAME_LEN];
     let datagram = frame.encode(SESSION, &Authenticator::none(), &mut buf).unwrap().to_vec();
     let (command, _) = tick(&mut engine, 20, Some(&datagram));
     assert_eq!(command.dampers[0].faults, 1 << 3);
     assert_eq!(command.dampers[1].faults, 1 << 4);
     assert_eq!(command.dampers[2].faults, 1 << 2);
-    assert_eq!(command.dampers[3].faults, 0);
+    assert_eq!(command.dampers[3].faults, 1 << 5);
     // The law does not use them: control goes on.
     assert!(controlled(&command));
 }

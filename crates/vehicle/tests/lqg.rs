@@ -11,7 +11,8 @@ use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use vehicle::lateral::LateralParams;
-use vehicle::lqg::{DesignModel, LqgDesign, LqgWeights, design, lyapunov};
+use vehicle::lateral::dof;
+use vehicle::lqg::{DESIGN_DOFS, DesignModel, LqgDesign, LqgWeights, design, kalman, lyapunov};
 
 const DT: f64 = 1e-3;
 
@@ -98,7 +99,7 @@ fn norm(x: &[f64]) -> f64 {
 /// known force history) the controller's Kalman filter, started at rest, converges on the true
 /// state: the filter's error dynamics `(I − L C) Φ` are stable and the error falls by more than
 /// six orders of magnitude in 40 s (the slowest error mode of the default design decays with
-/// 0.72 1/s, a 1.4 s time constant: the body modes, which the process noise does not reach
+/// 0.58 1/s, a 1.7 s time constant: the body modes, which the process noise does not reach
 /// directly, are corrected slowly).
 #[test]
 fn kalman_estimate_converges_on_the_noise_free_linear_plant() {
@@ -136,6 +137,108 @@ fn kalman_estimate_converges_on_the_noise_free_linear_plant() {
         (DMatrix::identity(LQG_STATES, LQG_STATES) - l * c) * &d.discrete.transition;
     let radius = error_dynamics.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max);
     assert!(radius < 1.0, "filter spectral radius {radius}");
+}
+
+/// The filter's a-posteriori error covariance `P⁺` for any gain `L`, the correlation included
+/// (`e⁺ = (I − L C) e⁻ − L v`, `E e⁻ vᵀ = M`).
+fn posterior(
+    p: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    l: &DMatrix<f64>,
+    v: &DMatrix<f64>,
+    m: &DMatrix<f64>,
+) -> DMatrix<f64> {
+    let i_lc = DMatrix::identity(LQG_STATES, LQG_STATES) - l * c;
+    &i_lc * p * i_lc.transpose() + l * v * l.transpose()
+        - &i_lc * m * l.transpose()
+        - l * m.transpose() * i_lc.transpose()
+}
+
+/// On the design model driven by white wheelset displacements (RK4, not the exponential) with
+/// white sensor noise, the estimate's error in the LQR truck forces `K (x̂ − x)` has the RMS the
+/// design's covariances predict, `√(K P⁺ Kᵀ)`, within 3 % (measured: 0.1 %: the design's `P`,
+/// `V` and `M`, the wheelset term of the accelerometer rows included, describe the run). And the bogie
+/// accelerometers help where they should: against the filter of the same design without them
+/// (its first four rows, `vehicle::lqg::kalman` on the sub-blocks) no state's error grows
+/// (`P⁺₄ − P⁺₆ ⪰ 0`, more measurements) and the trucks' lateral velocity errors fall more than
+/// fivefold (measured: 3.24 → 0.49 mm/s), while the LQR-force error barely moves (121.3 →
+/// 121.1 N: it is dominated by the truck yaw rates, 1.21 mrad/s either way, which no lateral
+/// accelerometer sees).
+#[test]
+fn the_estimate_error_matches_its_covariance_and_the_bogie_rows_sharpen_the_trucks() {
+    let d = default_design();
+    let weights = LqgWeights::default();
+    let c = DMatrix::from_fn(LQG_MEASUREMENTS, LQG_STATES, |i, j| d.gains.measurement[i][j]);
+    let l = DMatrix::from_fn(LQG_STATES, LQG_MEASUREMENTS, |i, j| d.gains.kalman_gain[i][j]);
+    let k = DMatrix::from_fn(LQG_INPUTS, LQG_STATES, |i, j| d.gains.feedback[i][j]);
+    let (v, m) = (&d.measurement_noise, &d.noise_correlation);
+    let with = posterior(&d.filter_riccati, &c, &l, v, m);
+    let force = &k * &with * k.transpose();
+    let predicted: Vec<f64> = (0..LQG_INPUTS).map(|i| force[(i, i)].sqrt()).collect();
+
+    let rows = 4;
+    let (c4, v4, m4) = (
+        c.rows(0, rows).into_owned(),
+        v.view((0, 0), (rows, rows)).into_owned(),
+        m.columns(0, rows).into_owned(),
+    );
+    let (p4, l4) = kalman(&d.discrete.transition, &c4, &d.process_noise, &v4, &m4).unwrap();
+    let without = posterior(&p4, &c4, &l4, &v4, &m4);
+    let gain = (&without - &with).symmetric_eigenvalues();
+    assert!(gain.min() >= -1e-9 * with.norm(), "P⁺₄ − P⁺₆ ⪰ 0: {}", gain.min());
+    for truck_velocity in dof::TRUCK_LATERAL.map(|i| DESIGN_DOFS + i) {
+        let (a, b) =
+            (with[(truck_velocity, truck_velocity)], without[(truck_velocity, truck_velocity)]);
+        println!(
+            "truck lateral velocity error: {:.3e} m/s with, {:.3e} without",
+            a.sqrt(),
+            b.sqrt()
+        );
+        assert!(5.0 * a.sqrt() < b.sqrt(), "{a} vs {b}");
+    }
+
+    let sensor = [
+        weights.displacement_noise_m,
+        weights.displacement_noise_m,
+        weights.acceleration_noise_m_s2,
+        weights.acceleration_noise_m_s2,
+        weights.bogie_acceleration_noise_m_s2,
+        weights.bogie_acceleration_noise_m_s2,
+    ]
+    .map(|sigma| sigma / 2f64.sqrt());
+    let plant = Plant::new(&d.model);
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let sigma = weights.wheelset_displacement_m;
+    let mut x: State = [0.0; LQG_STATES];
+    let mut estimator = LqgEstimator::<f64>::default();
+    let mut previous = (x, [0.0; 2], [0.0; 4]);
+    let (settle, ticks) = (10_000, 200_000);
+    let mut sums = [0.0; LQG_INPUTS];
+    for n in 0..settle + ticks {
+        let mut y = measure(&d.model, &x, &previous);
+        for (y, s) in y.iter_mut().zip(&sensor) {
+            *y += s * gaussian(&mut rng);
+        }
+        estimator.update(&d.gains, &y.map(Some));
+        if n >= settle {
+            let error: Vec<f64> = (0..LQG_STATES).map(|i| estimator.estimate()[i] - x[i]).collect();
+            for (sum, row) in sums.iter_mut().zip(&d.gains.feedback) {
+                let force: f64 = row.iter().zip(&error).map(|(k, e)| k * e).sum();
+                *sum += force * force;
+            }
+        }
+        let w: [f64; 4] = core::array::from_fn(|_| sigma * gaussian(&mut rng));
+        previous = (x, [0.0; 2], w);
+        plant.tick(&mut x, &[0.0; 2], &w, 1);
+    }
+    for (i, (sum, predicted)) in sums.iter().zip(&predicted).enumerate() {
+        let measured = (sum / ticks as f64).sqrt();
+        let error = measured / predicted - 1.0;
+        println!(
+            "truck {i}: LQR-force error {measured:.1} N (run) vs {predicted:.1} N, {error:+.4}"
+        );
+        assert!(error.abs() < 0.03, "truck {i}: {measured} vs {predicted} ({error:+.3})");
+    }
 }
 
 /// The LQR on an ideal actuator (`u = −K x` held over each tick) of the design model driven by
