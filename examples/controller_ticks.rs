@@ -50,6 +50,8 @@ fn main() {
                 damper.body_acceleration =
                     required.body_acceleration.then_some(-body * omega * omega);
                 damper.bogie_velocity = required.bogie_velocity.then_some(0.5 * body * omega);
+                damper.bogie_acceleration =
+                    required.bogie_acceleration.then_some(-0.5 * body * omega * omega);
             }
             frame
         })

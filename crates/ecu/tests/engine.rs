@@ -176,7 +176,7 @@ fn duplicates_and_old_frames_are_discarded_without_a_fault() {
 fn bad_datagrams_are_discarded_without_a_fault_and_a_lost_frame_faults_as_a_gap() {
     for (name, datagram, expected) in [
         ("garbage", b"hello, ECU".to_vec(), DecodeError::TooShort { len: 10, needed: 24 }),
-        ("truncated", bytes(10)[..150].to_vec(), DecodeError::TooShort { len: 150, needed: 208 }),
+        ("truncated", bytes(10)[..150].to_vec(), DecodeError::TooShort { len: 150, needed: 240 }),
         (
             "bad crc",
             {
