@@ -10,8 +10,9 @@ use controller::{
 use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use vehicle::lateral::LateralParams;
-use vehicle::lateral::dof;
+use vehicle::lateral::{
+    LateralParams, LateralState, LateralVehicle, SecondaryLateralDampers, StageRails, dof,
+};
 use vehicle::lqg::{DESIGN_DOFS, DesignModel, LqgDesign, LqgWeights, design, kalman, lyapunov};
 
 const DT: f64 = 1e-3;
@@ -137,6 +138,39 @@ fn kalman_estimate_converges_on_the_noise_free_linear_plant() {
         (DMatrix::identity(LQG_STATES, LQG_STATES) - l * c) * &d.discrete.transition;
     let radius = error_dynamics.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max);
     assert!(radius < 1.0, "filter spectral radius {radius}");
+}
+
+/// The bogie accelerometer's rows of the design (`C_b x + D_b u + G_b y_w`) against what the
+/// 15-DOF plant reports as the truck accelerations (`LateralOutputs::truck_acceleration`, which
+/// `VehiclePlant::bogie_acceleration` hands the sensors) for a state with the body, trucks and
+/// wheelsets displaced and moving and forces in the dampers: equal to rounding.
+#[test]
+fn the_bogie_rows_are_the_plant_s_truck_accelerations() {
+    let params = LateralParams::default();
+    let model = DesignModel::new(&params).unwrap();
+    let vehicle = LateralVehicle::new(params, SecondaryLateralDampers::External).unwrap();
+    let mut state = LateralState::default();
+    let x: State =
+        [4e-3, 1e-3, -2e-3, 3e-3, -5e-4, -2e-3, 7e-4, 0.03, -0.01, 0.02, -0.05, 4e-3, 0.04, -8e-3];
+    for i in 0..DESIGN_DOFS {
+        state.set_position(i, x[i]);
+        state.set_velocity(i, x[DESIGN_DOFS + i]);
+    }
+    let wheelsets = [1.5e-3, -1e-3, 2e-3, 5e-4];
+    for (&index, &y) in dof::WHEELSET_LATERAL.iter().zip(&wheelsets) {
+        state.set_position(index, y);
+    }
+    let u = [1.2e3, -800.0];
+    let forces = [u[0] / 2.0, u[0] / 2.0, u[1] / 2.0, u[1] / 2.0];
+    let rails = StageRails::constant([[0.0; 2]; 4]);
+    let outputs = vehicle.step_held(0.0, &mut state, DT, &rails, forces);
+    let (cb, db, gb) = &model.truck_acceleration;
+    let rows: Vec<f64> =
+        (0..2).map(|i| mul(cb, &x)[i] + mul(db, &u)[i] + mul(gb, &wheelsets)[i]).collect();
+    for (row, plant) in rows.iter().zip(outputs.truck_acceleration) {
+        assert!((row - plant).abs() <= 1e-9 * plant.abs().max(1.0), "{row} vs {plant}");
+    }
+    assert!(rows.iter().all(|a| a.abs() > 0.5), "the test moves the trucks: {rows:?}");
 }
 
 /// The filter's a-posteriori error covariance `P⁺` for any gain `L`, the correlation included
