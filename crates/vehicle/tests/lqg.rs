@@ -10,8 +10,10 @@ use controller::{
 use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use vehicle::lateral::LateralParams;
-use vehicle::lqg::{DesignModel, LqgDesign, LqgWeights, design, lyapunov};
+use vehicle::lateral::{
+    LateralParams, LateralState, LateralVehicle, SecondaryLateralDampers, StageRails, dof,
+};
+use vehicle::lqg::{DESIGN_DOFS, DesignModel, LqgDesign, LqgWeights, design, kalman, lyapunov};
 
 const DT: f64 = 1e-3;
 
@@ -66,14 +68,21 @@ impl Plant {
     }
 }
 
-/// What the sensors read at a tick: the strokes now and the body accelerations of the previous
-/// tick (the closed loop's one step of latency), per truck.
-fn measure(model: &DesignModel, x: &State, previous: &(State, [f64; 2])) -> [f64; 4] {
+/// The previous tick's state, truck forces and wheelset displacements.
+type Previous = (State, [f64; 2], [f64; 4]);
+
+/// What the sensors read at a tick: the strokes now and the body and truck accelerations of the
+/// previous tick (the closed loop's one step of latency), per truck.
+fn measure(model: &DesignModel, x: &State, previous: &Previous) -> [f64; LQG_MEASUREMENTS] {
     let stroke = mul(&model.stroke, x);
     let (ca, da) = &model.body_acceleration;
-    let (xp, up) = previous;
-    let a: Vec<f64> = mul(ca, xp).iter().zip(mul(da, up)).map(|(a, b)| a + b).collect();
-    [stroke[0], stroke[1], a[0], a[1]]
+    let (cb, db, gb) = &model.truck_acceleration;
+    let (xp, up, wp) = previous;
+    let sum =
+        |a: Vec<f64>, b: Vec<f64>| -> Vec<f64> { a.iter().zip(b).map(|(a, b)| a + b).collect() };
+    let a = sum(mul(ca, xp), mul(da, up));
+    let b = sum(sum(mul(cb, xp), mul(db, up)), mul(gb, wp));
+    [stroke[0], stroke[1], a[0], a[1], b[0], b[1]]
 }
 
 /// A standard normal sample (Box–Muller).
@@ -91,7 +100,7 @@ fn norm(x: &[f64]) -> f64 {
 /// known force history) the controller's Kalman filter, started at rest, converges on the true
 /// state: the filter's error dynamics `(I − L C) Φ` are stable and the error falls by more than
 /// six orders of magnitude in 40 s (the slowest error mode of the default design decays with
-/// 0.72 1/s, a 1.4 s time constant: the body modes, which the process noise does not reach
+/// 0.58 1/s, a 1.7 s time constant: the body modes, which the process noise does not reach
 /// directly, are corrected slowly).
 #[test]
 fn kalman_estimate_converges_on_the_noise_free_linear_plant() {
@@ -106,7 +115,7 @@ fn kalman_estimate_converges_on_the_noise_free_linear_plant() {
     let initial_error = norm(&x);
     let plant = Plant::new(&d.model);
     let mut estimator = LqgEstimator::<f64>::default();
-    let mut previous = (x, [0.0; 2]);
+    let mut previous = (x, [0.0; 2], [0.0; 4]);
     let mut worst_late = 0.0f64;
     for k in 0..40_000 {
         let t = k as f64 * DT;
@@ -118,7 +127,7 @@ fn kalman_estimate_converges_on_the_noise_free_linear_plant() {
         }
         let u = [1.5e3 * (7.0 * t).sin(), -1e3 * (3.0 * t).cos()];
         estimator.hold(u);
-        previous = (x, u);
+        previous = (x, u, [0.0; 4]);
         plant.tick(&mut x, &u, &[0.0; 4], 4);
     }
     assert!(worst_late < 1e-6 * initial_error, "error {worst_late:e} of {initial_error:e}");
@@ -129,6 +138,141 @@ fn kalman_estimate_converges_on_the_noise_free_linear_plant() {
         (DMatrix::identity(LQG_STATES, LQG_STATES) - l * c) * &d.discrete.transition;
     let radius = error_dynamics.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max);
     assert!(radius < 1.0, "filter spectral radius {radius}");
+}
+
+/// The bogie accelerometer's rows of the design (`C_b x + D_b u + G_b y_w`) against what the
+/// 15-DOF plant reports as the truck accelerations (`LateralOutputs::truck_acceleration`, which
+/// `VehiclePlant::bogie_acceleration` hands the sensors) for a state with the body, trucks and
+/// wheelsets displaced and moving and forces in the dampers: equal to rounding.
+#[test]
+fn the_bogie_rows_are_the_plant_s_truck_accelerations() {
+    let params = LateralParams::default();
+    let model = DesignModel::new(&params).unwrap();
+    let vehicle = LateralVehicle::new(params, SecondaryLateralDampers::External).unwrap();
+    let mut state = LateralState::default();
+    let x: State =
+        [4e-3, 1e-3, -2e-3, 3e-3, -5e-4, -2e-3, 7e-4, 0.03, -0.01, 0.02, -0.05, 4e-3, 0.04, -8e-3];
+    for i in 0..DESIGN_DOFS {
+        state.set_position(i, x[i]);
+        state.set_velocity(i, x[DESIGN_DOFS + i]);
+    }
+    let wheelsets = [1.5e-3, -1e-3, 2e-3, 5e-4];
+    for (&index, &y) in dof::WHEELSET_LATERAL.iter().zip(&wheelsets) {
+        state.set_position(index, y);
+    }
+    let u = [1.2e3, -800.0];
+    let forces = [u[0] / 2.0, u[0] / 2.0, u[1] / 2.0, u[1] / 2.0];
+    let rails = StageRails::constant([[0.0; 2]; 4]);
+    let outputs = vehicle.step_held(0.0, &mut state, DT, &rails, forces);
+    let (cb, db, gb) = &model.truck_acceleration;
+    let rows: Vec<f64> =
+        (0..2).map(|i| mul(cb, &x)[i] + mul(db, &u)[i] + mul(gb, &wheelsets)[i]).collect();
+    for (row, plant) in rows.iter().zip(outputs.truck_acceleration) {
+        assert!((row - plant).abs() <= 1e-9 * plant.abs().max(1.0), "{row} vs {plant}");
+    }
+    assert!(rows.iter().all(|a| a.abs() > 0.5), "the test moves the trucks: {rows:?}");
+}
+
+/// The filter's a-posteriori error covariance `P⁺` for any gain `L`, the correlation included
+/// (`e⁺ = (I − L C) e⁻ − L v`, `E e⁻ vᵀ = M`).
+fn posterior(
+    p: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    l: &DMatrix<f64>,
+    v: &DMatrix<f64>,
+    m: &DMatrix<f64>,
+) -> DMatrix<f64> {
+    let i_lc = DMatrix::identity(LQG_STATES, LQG_STATES) - l * c;
+    &i_lc * p * i_lc.transpose() + l * v * l.transpose()
+        - &i_lc * m * l.transpose()
+        - l * m.transpose() * i_lc.transpose()
+}
+
+/// On the design model driven by white wheelset displacements (RK4, not the exponential) with
+/// white sensor noise, the estimate's error in the LQR truck forces `K (x̂ − x)` has the RMS the
+/// design's covariances predict, `√(K P⁺ Kᵀ)`, within 3 % (measured: 0.1 %: the design's `P`,
+/// `V` and `M`, the wheelset term of the accelerometer rows included, describe the run). And the bogie
+/// accelerometers help where they should: against the filter of the same design without them
+/// (its first four rows, `vehicle::lqg::kalman` on the sub-blocks) no state's error grows
+/// (`P⁺₄ − P⁺₆ ⪰ 0`, more measurements) and the trucks' lateral velocity errors fall more than
+/// fivefold (measured: 3.24 → 0.49 mm/s), while the LQR-force error barely moves (121.3 →
+/// 121.1 N: it is dominated by the truck yaw rates, 1.21 mrad/s either way, which no lateral
+/// accelerometer sees).
+#[test]
+fn the_estimate_error_matches_its_covariance_and_the_bogie_rows_sharpen_the_trucks() {
+    let d = default_design();
+    let weights = LqgWeights::default();
+    let c = DMatrix::from_fn(LQG_MEASUREMENTS, LQG_STATES, |i, j| d.gains.measurement[i][j]);
+    let l = DMatrix::from_fn(LQG_STATES, LQG_MEASUREMENTS, |i, j| d.gains.kalman_gain[i][j]);
+    let k = DMatrix::from_fn(LQG_INPUTS, LQG_STATES, |i, j| d.gains.feedback[i][j]);
+    let (v, m) = (&d.measurement_noise, &d.noise_correlation);
+    let with = posterior(&d.filter_riccati, &c, &l, v, m);
+    let force = &k * &with * k.transpose();
+    let predicted: Vec<f64> = (0..LQG_INPUTS).map(|i| force[(i, i)].sqrt()).collect();
+
+    let rows = 4;
+    let (c4, v4, m4) = (
+        c.rows(0, rows).into_owned(),
+        v.view((0, 0), (rows, rows)).into_owned(),
+        m.columns(0, rows).into_owned(),
+    );
+    let (p4, l4) = kalman(&d.discrete.transition, &c4, &d.process_noise, &v4, &m4).unwrap();
+    let without = posterior(&p4, &c4, &l4, &v4, &m4);
+    let gain = (&without - &with).symmetric_eigenvalues();
+    assert!(gain.min() >= -1e-9 * with.norm(), "P⁺₄ − P⁺₆ ⪰ 0: {}", gain.min());
+    for truck_velocity in dof::TRUCK_LATERAL.map(|i| DESIGN_DOFS + i) {
+        let (a, b) =
+            (with[(truck_velocity, truck_velocity)], without[(truck_velocity, truck_velocity)]);
+        println!(
+            "truck lateral velocity error: {:.3e} m/s with, {:.3e} without",
+            a.sqrt(),
+            b.sqrt()
+        );
+        assert!(5.0 * a.sqrt() < b.sqrt(), "{a} vs {b}");
+    }
+
+    let sensor = [
+        weights.displacement_noise_m,
+        weights.displacement_noise_m,
+        weights.acceleration_noise_m_s2,
+        weights.acceleration_noise_m_s2,
+        weights.bogie_acceleration_noise_m_s2,
+        weights.bogie_acceleration_noise_m_s2,
+    ]
+    .map(|sigma| sigma / 2f64.sqrt());
+    let plant = Plant::new(&d.model);
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let sigma = weights.wheelset_displacement_m;
+    let mut x: State = [0.0; LQG_STATES];
+    let mut estimator = LqgEstimator::<f64>::default();
+    let mut previous = (x, [0.0; 2], [0.0; 4]);
+    let (settle, ticks) = (10_000, 200_000);
+    let mut sums = [0.0; LQG_INPUTS];
+    for n in 0..settle + ticks {
+        let mut y = measure(&d.model, &x, &previous);
+        for (y, s) in y.iter_mut().zip(&sensor) {
+            *y += s * gaussian(&mut rng);
+        }
+        estimator.update(&d.gains, &y.map(Some));
+        if n >= settle {
+            let error: Vec<f64> = (0..LQG_STATES).map(|i| estimator.estimate()[i] - x[i]).collect();
+            for (sum, row) in sums.iter_mut().zip(&d.gains.feedback) {
+                let force: f64 = row.iter().zip(&error).map(|(k, e)| k * e).sum();
+                *sum += force * force;
+            }
+        }
+        let w: [f64; 4] = core::array::from_fn(|_| sigma * gaussian(&mut rng));
+        previous = (x, [0.0; 2], w);
+        plant.tick(&mut x, &[0.0; 2], &w, 1);
+    }
+    for (i, (sum, predicted)) in sums.iter().zip(&predicted).enumerate() {
+        let measured = (sum / ticks as f64).sqrt();
+        let error = measured / predicted - 1.0;
+        println!(
+            "truck {i}: LQR-force error {measured:.1} N (run) vs {predicted:.1} N, {error:+.4}"
+        );
+        assert!(error.abs() < 0.03, "truck {i}: {measured} vs {predicted} ({error:+.3})");
+    }
 }
 
 /// The LQR on an ideal actuator (`u = −K x` held over each tick) of the design model driven by
@@ -195,6 +339,7 @@ fn f32_tick_matches_f64() {
             s.displacement = Some(0.004 * (6.0 * t + phase).sin() + 0.001 * (31.0 * t).sin());
             s.body_acceleration = Some(0.3 * (6.0 * t + phase).cos() + 0.1 * (50.0 * t).sin());
             s.force = Some(800.0 * (6.0 * t + phase + 0.3).cos());
+            s.bogie_acceleration = Some(2.0 * (6.0 * t + phase).cos() + 1.5 * (70.0 * t).sin());
         }
         let narrow_frame = Frame::<f32, 4> {
             dt: DT as f32,
@@ -204,6 +349,7 @@ fn f32_tick_matches_f64() {
                 body_velocity: None,
                 body_acceleration: s.body_acceleration.map(|v| v as f32),
                 bogie_velocity: None,
+                bogie_acceleration: s.bogie_acceleration.map(|v| v as f32),
             }),
         };
         let a = wide.tick(&frame);
