@@ -27,6 +27,15 @@ pub mod vehicle_result;
 
 use pyo3::prelude::*;
 
+/// The extension's Rust allocations go to mimalloc, not to the host process's glibc malloc.
+/// Dask's nanny starts its workers with `MALLOC_TRIM_THRESHOLD_` set, which turns glibc's
+/// adaptive mmap threshold off: every buffer over 128 KiB (a run's record, its track) is then
+/// mapped anew and unmapped again, and a sweep's runs spent twice the CPU time, most of it
+/// faulting fresh pages in (32 runs of 30 s: 249 000 page faults instead of 20 000). mimalloc
+/// keeps and reuses its own pages whatever glibc is told.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Rust core of the `mrtrain` package (MR-damper train suspensions). Import `mrtrain` instead.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
