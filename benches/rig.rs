@@ -1,6 +1,7 @@
 //! `mrtrain rig`'s default grid: 8 speeds (80 … 350 km/h) × 6 passive-on currents (0 … 2 A),
 //! 30 s each with the creep contact, on 2 threads (the budget is ≤ 1.5 s on 2 cores). Each
-//! iteration builds the grid's tracks and runs its 48 cells.
+//! iteration runs the grid's sweep: its 48 cells on 8 tracks (one per speed, shared by the
+//! speed's currents).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -10,8 +11,7 @@ use vehicle::simulation::SimulationConfig;
 
 fn rig(c: &mut Criterion) {
     let base = SimulationConfig::default();
-    let speeds: Vec<f64> =
-        [80.0, 120.0, 160.0, 200.0, 250.0, 280.0, 320.0, 350.0].map(|v| v / 3.6).to_vec();
+    let speeds = [80.0, 120.0, 160.0, 200.0, 250.0, 280.0, 320.0, 350.0];
     let currents = [0.0, 0.4, 0.8, 1.2, 1.6, 2.0];
     let mut group = c.benchmark_group("rig");
     group.sample_size(10).measurement_time(Duration::from_secs(20));

@@ -85,7 +85,7 @@ pub fn rig(args: RigArgs) -> Result<(), CliError> {
         };
         random.spectrum = spectrum(name)?;
     }
-    let speeds: Vec<f64> = parse_speeds(&args.speeds)?.iter().map(|v| v / 3.6).collect();
+    let speeds = parse_speeds(&args.speeds)?;
     let currents: Vec<f64> = args
         .currents
         .split(',')
@@ -130,7 +130,7 @@ pub fn rig(args: RigArgs) -> Result<(), CliError> {
                 }
             })
             .collect();
-        writeln!(out, "{:>10.0} {}", speed * 3.6, row.join(" ")).map_err(CliError::output)?;
+        writeln!(out, "{speed:>10.0} {}", row.join(" ")).map_err(CliError::output)?;
     }
     Ok(())
 }

@@ -11,6 +11,7 @@
 //! - [`report`]: a comparison as the text tables the CLI prints (thesis Tables 5.5/5.6 layout);
 //! - [`rig`]: the roller-rig grid of thesis chapter 3 (passive-on currents × speeds);
 //! - [`run`]: a configured run (with rails given apart from the config), whole or until stopped;
+//! - `shared_tracks`: one generated track for the runs of a batch that drive over the same one;
 //! - [`stability`]: the names of the linear stability study (vehicles, linear dampers);
 //! - [`sweep`]: a grid or list of runs as serialisable run descriptions, run on threads into a
 //!   tidy table (the table the CLI's `sweep` and the Python `mrtrain.sweep` give);
@@ -28,6 +29,7 @@ pub mod overrides;
 pub mod report;
 pub mod rig;
 pub mod run;
+mod shared_tracks;
 pub mod stability;
 pub mod sweep;
 pub mod thesis;

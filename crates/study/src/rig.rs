@@ -9,21 +9,19 @@
 //! A damper force scale `s` stands in for stiffer or softer dampers of the same law (the thesis's
 //! type-A ≈ 20 kN and type-B dampers against the type-C parameters of docs/physics.md §1):
 //! [`mr_model::VepParams::force_scaled`], exactly `s` times the type-C force for the same motion.
-//! The grid's files (CSV, SVG heat map) are [`crate::writers::write_rig_csv`] and
+//!
+//! The grid is a sweep ([`rig_sweep`]: speeds × currents on that base) run by the sweep engine
+//! ([`crate::sweep::execute`], the cells of a speed on one shared track), its cells read from the
+//! sweep's rows ([`RigCell::of`]); the Python package runs the same sweep on Dask. The grid's files (CSV, SVG heat map) are [`crate::writers::write_rig_csv`] and
 //! [`crate::writers::write_rig_heatmap`].
 
 use controller::{ControllerConfig, LawConfig, PassiveOnGains};
 use mr_model::FieldError;
-use ride_comfort::{Weighting, WeightingFilter, percentile};
 use serde::Serialize;
 use vehicle::contact::ContactModel;
-use vehicle::lateral::dof;
-use vehicle::signal::rms;
-use vehicle::simulation::{
-    SimulationConfig, SimulationError, Suspension, simulate_on_track_until, track_for,
-};
+use vehicle::simulation::{SimulationConfig, SimulationError, Suspension};
 
-use crate::batch::run_all;
+use crate::sweep::{Grid, Row, Sweep, SweepError, execute};
 
 /// One cell of the grid.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -36,10 +34,48 @@ pub struct RigCell {
     pub n_y: Option<f64>,
     /// Wd-weighted RMS of the car-body centre lateral acceleration, m/s².
     pub body_wd_rms: f64,
-    /// 95th percentile of the 1 s RMS of the truck lateral acceleration, worse truck, m/s².
+    /// 95th percentile of the 1 s RMS of the truck lateral acceleration, worse truck, m/s²
+    /// (0 for a run shorter than 1 s).
     pub bogie_p95_1s_rms: f64,
     /// EN 14363 bogie criterion holds (`None`: run shorter than 100 m).
     pub stable: Option<bool>,
+}
+
+impl RigCell {
+    /// The cell of a sweep run at `speed_m_s` (m/s) and `current_a` (A) from the run's measures
+    /// ([`crate::sweep::Measures`]): `N_y` at the two floor points, the car-body Wd RMS (m/s²),
+    /// the trucks' 95th-percentile 1 s RMS (m/s², NaN when unmeasured) and the EN 14363 flag.
+    pub fn new(
+        speed_m_s: f64,
+        current_a: f64,
+        floor_n_y: [f64; 2],
+        body_wd_rms: f64,
+        truck_p95_1s_rms: [f64; 2],
+        stable: Option<bool>,
+    ) -> Self {
+        let n_y = floor_n_y[0].max(floor_n_y[1]);
+        Self {
+            speed_m_s,
+            current_a,
+            n_y: (!n_y.is_nan()).then_some(n_y),
+            body_wd_rms,
+            bogie_p95_1s_rms: truck_p95_1s_rms.into_iter().fold(0.0, f64::max),
+            stable,
+        }
+    }
+
+    /// The cell of a row of the rig's sweep ([`rig_sweep`]; a row without a current is at 0 A).
+    pub fn of(row: &Row) -> Self {
+        let m = &row.measures;
+        Self::new(
+            row.columns.speed_m_s,
+            row.columns.current_a.unwrap_or(0.0),
+            m.floor_n_y,
+            m.body_lateral_wd_rms,
+            m.truck_lateral_p95_1s_rms,
+            m.stable,
+        )
+    }
 }
 
 /// The grid, cells speed-major (`cells[s * currents.len() + c]`), and per speed the index of
@@ -56,20 +92,48 @@ pub struct RigGrid {
     pub best_current: Vec<Option<usize>>,
 }
 
-/// Runs the grid on `threads` threads: `base` with contact forced to creep, its damper scaled by
-/// `force_scale` (> 0; 1 = type C) and the suspension replaced by passive-on MR dampers at each
-/// current (A) of `currents`, at each speed (m/s) of `speeds`. `done(k)` is called as cell `k`
-/// finishes (progress). The first failing run's error is returned; once `stop()` says so, the
-/// cells are stopped and the error is [`SimulationError::Interrupted`] ([`run_all`]).
-pub fn rig_grid(
+impl RigGrid {
+    /// The grid of `cells`, speed-major over `speeds_m_s` (m/s) × `currents_a` (A) as
+    /// [`rig_sweep`] lists its runs, with the best current of each speed; an error when there
+    /// are no currents or the number of cells is not the grid's.
+    pub fn of_cells(
+        speeds_m_s: Vec<f64>,
+        currents_a: Vec<f64>,
+        cells: Vec<RigCell>,
+    ) -> Result<Self, SimulationError> {
+        let columns = currents_a.len();
+        if columns == 0 || cells.len() != speeds_m_s.len() * columns {
+            return Err(SimulationError::External(format!(
+                "the rig grid has {} speeds × {columns} currents, not {} cells",
+                speeds_m_s.len(),
+                cells.len()
+            )));
+        }
+        let best_current = cells
+            .chunks(columns)
+            .map(|row| {
+                row.iter()
+                    .enumerate()
+                    .filter_map(|(c, cell)| cell.n_y.map(|n| (c, n)))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .map(|(c, _)| c)
+            })
+            .collect();
+        Ok(Self { speeds_m_s, currents_a, cells, best_current })
+    }
+}
+
+/// The grid as a sweep: `base` with contact forced to creep, its damper scaled by
+/// `force_scale` (> 0; 1 = type C) in the plant and in the controller (the controller's other
+/// settings the defaults), and the passive-on law at each current (A) of `currents` — the
+/// sweep's current axis — at each speed (km/h) of `speeds_kmh`. Its runs
+/// ([`Sweep::runs`]) are the grid's cells, speed-major. Both axes must be non-empty.
+pub fn rig_sweep(
     base: &SimulationConfig,
-    speeds: &[f64],
+    speeds_kmh: &[f64],
     currents: &[f64],
     force_scale: f64,
-    threads: usize,
-    stop: &(dyn Fn() -> bool + Sync),
-    done: impl Fn(usize) + Sync,
-) -> Result<RigGrid, SimulationError> {
+) -> Result<Sweep, SimulationError> {
     if !(force_scale.is_finite() && force_scale > 0.0) {
         return Err(SimulationError::Invalid(FieldError::new(
             "force_scale",
@@ -77,72 +141,55 @@ pub fn rig_grid(
             "finite and > 0",
         )));
     }
+    if speeds_kmh.is_empty() || currents.is_empty() {
+        return Err(SimulationError::External(format!(
+            "the rig grid needs at least one speed and one current, not {} and {}",
+            speeds_kmh.len(),
+            currents.len()
+        )));
+    }
     let damper = base.damper.force_scaled(force_scale);
-    let cell_config = |speed: f64, current: f64| SimulationConfig {
+    // The law is the current axis's; the one here only makes the base an MR suspension.
+    let law = LawConfig::PassiveOn(PassiveOnGains::default());
+    let base = SimulationConfig {
         contact: ContactModel::Creep,
-        speed_m_s: speed,
         damper,
         suspension: Suspension::Mr {
-            controller: ControllerConfig {
-                law: LawConfig::PassiveOn(PassiveOnGains { current }),
-                damper,
-                ..Default::default()
-            },
+            controller: ControllerConfig { law, damper, ..Default::default() },
             plant_model: None,
         },
         ..base.clone()
     };
-    // The track of a speed is the same for every current (it depends on the track config and
-    // the distance run): generated once per speed, not once per cell.
-    let tracks = run_all(speeds.len(), threads, stop, |s| track_for(&cell_config(speeds[s], 0.0)))
-        .into_iter()
-        .map(|track| track.map(|timed| timed.value))
-        .collect::<Result<Vec<_>, _>>()?;
-    let count = speeds.len() * currents.len();
-    let results = run_all(count, threads, stop, |k| {
-        let (s, current) = (k / currents.len(), currents[k % currents.len()]);
-        let (speed, track) = (speeds[s], &tracks[s]);
-        let config = cell_config(speed, current);
-        let result = simulate_on_track_until(&config, track, stop);
-        done(k);
-        let result = result?;
-        let fs = 1.0 / config.dt_s;
-        let record = &result.record;
-        let body = WeightingFilter::new(Weighting::Wd, fs)
-            .map_err(|e| SimulationError::External(e.to_string()))?
-            .apply(record.acceleration(dof::BODY_LATERAL));
-        let window = (fs.round() as usize).max(1);
-        let bogie = dof::TRUCK_LATERAL
-            .map(|i| {
-                let rms_1s: Vec<f64> =
-                    record.acceleration(i).chunks_exact(window).map(rms).collect();
-                percentile(&rms_1s, 0.95).unwrap_or(0.0)
-            })
-            .into_iter()
-            .fold(0.0, f64::max);
-        let summary = &result.summary;
-        Ok(RigCell {
-            speed_m_s: speed,
-            current_a: current,
-            n_y: summary.floor_comfort.as_ref().map(|c| c[0].n_y.max(c[1].n_y)),
-            body_wd_rms: rms(&body),
-            bogie_p95_1s_rms: bogie,
-            stable: summary.bogie_stability.as_ref().map(|b| b.stable),
-        })
-    });
-    let cells: Vec<RigCell> =
-        results.into_iter().map(|r| r.map(|timed| timed.value)).collect::<Result<_, _>>()?;
-    let best_current = (0..speeds.len())
-        .map(|s| {
-            let row = &cells[s * currents.len()..(s + 1) * currents.len()];
-            row.iter()
-                .enumerate()
-                .filter_map(|(c, cell)| cell.n_y.map(|n| (c, n)))
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .map(|(c, _)| c)
-        })
-        .collect();
-    Ok(RigGrid { speeds_m_s: speeds.to_vec(), currents_a: currents.to_vec(), cells, best_current })
+    let grid =
+        Grid { speeds_kmh: speeds_kmh.to_vec(), currents_a: currents.to_vec(), ..Grid::default() };
+    Ok(Sweep { base: Some(base), grid: Some(grid), runs: vec![] })
+}
+
+/// Runs the grid of [`rig_sweep`] on `threads` threads by the sweep engine
+/// ([`crate::sweep::execute`]: the cells of a speed share one track). `done(k)` is called as
+/// cell `k` finishes (progress). The first failing cell's error is returned; once `stop()` says
+/// so, the cells are stopped and the error is [`SimulationError::Interrupted`].
+pub fn rig_grid(
+    base: &SimulationConfig,
+    speeds_kmh: &[f64],
+    currents: &[f64],
+    force_scale: f64,
+    threads: usize,
+    stop: &(dyn Fn() -> bool + Sync),
+    done: impl Fn(usize) + Sync,
+) -> Result<RigGrid, SimulationError> {
+    let unwrap = |error: SweepError| match error {
+        SweepError::Run { error, .. } => error,
+        other => SimulationError::External(other.to_string()),
+    };
+    let runs = rig_sweep(base, speeds_kmh, currents, force_scale)?.runs().map_err(unwrap)?;
+    let rows = execute(&runs, threads, stop, done).map_err(unwrap)?;
+    let speeds_m_s = runs.iter().step_by(currents.len()).map(|r| r.columns.speed_m_s);
+    RigGrid::of_cells(
+        speeds_m_s.collect(),
+        currents.to_vec(),
+        rows.iter().map(RigCell::of).collect(),
+    )
 }
 
 #[cfg(test)]
@@ -155,12 +202,12 @@ mod tests {
     #[test]
     fn grid_cells_are_ordered_and_the_best_current_has_the_lowest_comfort_index() {
         let base = SimulationConfig { duration_s: 6.0, ..Default::default() };
-        let speeds = [120.0 / 3.6, 160.0 / 3.6];
+        let speeds = [120.0, 160.0];
         let currents = [0.0, 2.0];
         let grid = rig_grid(&base, &speeds, &currents, 1.0, 2, &|| false, |_| {}).unwrap();
         assert_eq!(grid.cells.len(), 4);
         for (k, cell) in grid.cells.iter().enumerate() {
-            assert_eq!(cell.speed_m_s, speeds[k / 2]);
+            assert_eq!(cell.speed_m_s, speeds[k / 2] / 3.6);
             assert_eq!(cell.current_a, currents[k % 2]);
             assert!(cell.body_wd_rms > 0.0 && cell.bogie_p95_1s_rms > 0.0);
             assert!(cell.stable.is_some() && cell.n_y.is_some());
@@ -171,7 +218,39 @@ mod tests {
             assert!(row.iter().all(|c| c.n_y.unwrap() >= row[best].n_y.unwrap()));
         }
         assert_ne!(grid.cells[0].body_wd_rms, grid.cells[1].body_wd_rms);
-        assert!(rig_grid(&base, &speeds, &currents, 0.0, 1, &|| false, |_| {}).is_err());
+        for (speeds, currents, scale, field) in [
+            (&speeds[..], &currents[..], 0.0, "force_scale"),
+            (&[][..], &currents[..], 1.0, "one speed"),
+            (&speeds[..], &[][..], 1.0, "one current"),
+            (&[-50.0][..], &currents[..], 1.0, "speed_m_s"),
+        ] {
+            let error = rig_grid(&base, speeds, currents, scale, 1, &|| false, |_| {});
+            let error = error.unwrap_err().to_string();
+            assert!(error.contains(field), "{field}: {error}");
+        }
+    }
+
+    /// The numbers of a small grid (force scale 2) as the rig grid gave them before it became a
+    /// sweep (its own cell configs on `batch::run_all`, commit 9c749a5), to the bit.
+    #[test]
+    fn the_grid_keeps_the_numbers_it_had_before_it_was_a_sweep() {
+        let base = SimulationConfig { duration_s: 6.0, ..Default::default() };
+        let grid = rig_grid(&base, &[120.0, 160.0], &[0.0, 2.0], 2.0, 2, &|| false, |_| {});
+        let pinned = [
+            (0.7141397095586608, 0.06028422406269742, 0.9797112540246753, true),
+            (4.460828737184558, 0.26722196456885333, 1.0656878500786082, true),
+            (1.7800770749291615, 0.07545798345905787, 6.949050838760721, false),
+            (2.3436343906450356, 0.26678043031381027, 0.6111943653821504, true),
+        ];
+        let grid = grid.unwrap();
+        for (cell, (n_y, body, bogie, stable)) in grid.cells.iter().zip(pinned) {
+            let n_y_bits = cell.n_y.map(f64::to_bits);
+            assert_eq!(n_y_bits, Some(f64::to_bits(n_y)), "{cell:?}");
+            assert_eq!(cell.body_wd_rms.to_bits(), f64::to_bits(body), "{cell:?}");
+            assert_eq!(cell.bogie_p95_1s_rms.to_bits(), f64::to_bits(bogie), "{cell:?}");
+            assert_eq!(cell.stable, Some(stable), "{cell:?}");
+        }
+        assert_eq!(grid.best_current, [Some(0), Some(0)]);
     }
 
     /// Told to stop after a few asks, a grid of 60 s cells (each asked about 235 times when it
@@ -182,7 +261,7 @@ mod tests {
         use crate::batch::testing::StopAfter;
         use std::sync::atomic::{AtomicUsize, Ordering};
         let base = SimulationConfig { duration_s: 60.0, ..Default::default() };
-        let (speeds, currents) = ([120.0 / 3.6, 160.0 / 3.6], [0.0, 1.0, 2.0]);
+        let (speeds, currents) = ([120.0, 160.0], [0.0, 1.0, 2.0]);
         let stop = StopAfter::new(10);
         let done = AtomicUsize::new(0);
         let error = rig_grid(&base, &speeds, &currents, 1.0, 2, &|| stop.stop(), |_| {

@@ -19,16 +19,17 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 use controller::{LawConfig, PassiveOnGains};
-use ride_comfort::{Weighting, window_rms};
+use ride_comfort::{Weighting, WeightingFilter, percentile, window_rms};
 use serde::{Deserialize, Serialize};
 use vehicle::contact::ContactModel;
-use vehicle::simulation::{
-    SimulationConfig, SimulationError, SimulationResult, Suspension, simulate_until,
-};
+use vehicle::lateral::dof;
+use vehicle::signal::rms;
+use vehicle::simulation::{SimulationConfig, SimulationError, SimulationResult, Suspension};
 use vehicle::track::TrackConfig;
 
 use crate::batch::{Timed, run_all};
 use crate::names::NameError;
+use crate::shared_tracks::SharedTracks;
 use crate::tune::{Actuation, TunedLaw};
 
 /// A sweep: a grid on a base run, or a list of run configs (not both).
@@ -408,10 +409,16 @@ pub struct Measures {
     pub body_yaw_rms: f64,
     /// RMS car-body roll acceleration, rad/s².
     pub body_roll_rms: f64,
+    /// Wd-weighted RMS of the car-body centre lateral acceleration over the whole run, m/s²
+    /// (EN 12299's Wd filter; the roller-rig grid's comfort measure, thesis ch. 3).
+    pub body_lateral_wd_rms: f64,
     /// RMS truck lateral accelerations (leading, trailing), m/s².
     pub truck_lateral_rms: [f64; 2],
     /// RMS truck yaw accelerations (leading, trailing), rad/s².
     pub truck_yaw_rms: [f64; 2],
+    /// 95th percentile of the 1 s RMS of the truck lateral accelerations (leading, trailing),
+    /// m/s² (consecutive whole seconds; NaN for a run shorter than 1 s).
+    pub truck_lateral_p95_1s_rms: [f64; 2],
     /// `N_y = 6 a_YP95` at the leading / trailing floor point (EN 12299, UIC 513).
     pub floor_n_y: [f64; 2],
     /// Wd-weighted RMS over the 5 s windows (root of their mean square) at the floor points,
@@ -449,6 +456,16 @@ impl Measures {
                 _ => f64::NAN,
             }
         });
+        let body_lateral_wd_rms = WeightingFilter::new(Weighting::Wd, fs)
+            .map_or(f64::NAN, |filter| {
+                rms(&filter.apply(result.record.acceleration(dof::BODY_LATERAL)))
+            });
+        let second = (fs.round() as usize).max(1);
+        let truck_lateral_p95_1s_rms = dof::TRUCK_LATERAL.map(|i| {
+            let rms_1s: Vec<f64> =
+                result.record.acceleration(i).chunks_exact(second).map(rms).collect();
+            percentile(&rms_1s, 0.95).unwrap_or(f64::NAN)
+        });
         let peak_force_n = (0..4)
             .flat_map(|d| result.record.damper(d, 2).iter())
             .fold(0.0f64, |m, f| m.max(f.abs()));
@@ -463,8 +480,10 @@ impl Measures {
             body_lateral_rms: s.body_lateral_rms,
             body_yaw_rms: s.body_yaw_rms,
             body_roll_rms: s.body_roll_rms,
+            body_lateral_wd_rms,
             truck_lateral_rms: s.truck_lateral_rms,
             truck_yaw_rms: s.truck_yaw_rms,
+            truck_lateral_p95_1s_rms,
             floor_n_y: comfort(|c| c.n_y),
             floor_wd_rms,
             floor_sperling_wz: comfort(|c| c.sperling_wz),
@@ -479,9 +498,11 @@ impl Measures {
 }
 
 /// Every run of `configs` on up to `threads` threads, measured by `measure`, in the order of
-/// `configs`; `done(index)` is called as each run finishes (progress). A failed run is an error
-/// in its slot (the other runs still run). Once `stop()` says so, the runs under way stop and
-/// the others do not start: their slots hold [`SimulationError::Interrupted`] ([`run_all`]).
+/// `configs`; `done(index)` is called as each run finishes (progress). Runs with the same track
+/// inputs share one generated track ([`crate::shared_tracks`]; the first run of a track counts
+/// its generation in its wall time), with the numbers each run gives alone. A failed run is an
+/// error in its slot (the other runs still run). Once `stop()` says so, the runs under way stop
+/// and the others do not start: their slots hold [`SimulationError::Interrupted`] ([`run_all`]).
 pub fn outcomes<M: Send>(
     configs: &[&SimulationConfig],
     threads: usize,
@@ -489,8 +510,20 @@ pub fn outcomes<M: Send>(
     measure: impl Fn(&SimulationResult) -> Result<M, SimulationError> + Sync,
     done: impl Fn(usize) + Sync,
 ) -> Vec<Result<Timed<M>, SimulationError>> {
+    outcomes_on(&SharedTracks::new(configs), configs, threads, stop, measure, done)
+}
+
+/// [`outcomes`] on the given shared tracks of `configs`.
+fn outcomes_on<M: Send>(
+    tracks: &SharedTracks,
+    configs: &[&SimulationConfig],
+    threads: usize,
+    stop: &(dyn Fn() -> bool + Sync),
+    measure: impl Fn(&SimulationResult) -> Result<M, SimulationError> + Sync,
+    done: impl Fn(usize) + Sync,
+) -> Vec<Result<Timed<M>, SimulationError>> {
     run_all(configs.len(), threads, stop, |i| {
-        let outcome = simulate_until(configs[i], stop).and_then(|r| measure(&r));
+        let outcome = tracks.simulate_until(i, configs[i], stop).and_then(|r| measure(&r));
         done(i);
         outcome
     })
@@ -585,8 +618,10 @@ impl Row {
         cells.push(("body_lateral_rms_m_s2".into(), Cell::Number(m.body_lateral_rms)));
         cells.push(("body_yaw_rms_rad_s2".into(), Cell::Number(m.body_yaw_rms)));
         cells.push(("body_roll_rms_rad_s2".into(), Cell::Number(m.body_roll_rms)));
+        cells.push(("body_lateral_wd_rms_m_s2".into(), Cell::Number(m.body_lateral_wd_rms)));
         cells.extend(pair("truck_lateral_rms", "_m_s2", m.truck_lateral_rms));
         cells.extend(pair("truck_yaw_rms", "_rad_s2", m.truck_yaw_rms));
+        cells.extend(pair("truck_lateral_p95_1s_rms", "_m_s2", m.truck_lateral_p95_1s_rms));
         cells.extend(pair("floor_n_y", "", m.floor_n_y));
         cells.extend(pair("floor_wd_rms", "_m_s2", m.floor_wd_rms));
         cells.extend(pair("floor_sperling_wz", "", m.floor_sperling_wz));
@@ -814,6 +849,51 @@ mod tests {
         assert_eq!(counted.into_inner(), 1);
     }
 
+    /// Runs with equal track inputs share one track within a batch, and a shared-track row is
+    /// the row of the run alone: speeds × currents × seeds needs one track per speed and seed,
+    /// each built once, and every row equals an independent `simulate` of its config (which
+    /// builds its own track); a different duration (a longer track) is a track of its own.
+    #[test]
+    fn runs_sharing_a_track_give_the_numbers_they_give_alone() {
+        let sweep = Sweep {
+            base: Some(short_base()),
+            grid: Some(Grid {
+                speeds_kmh: vec![120.0, 160.0],
+                currents_a: vec![0.0, 1.5],
+                seeds: vec![3, 4],
+                ..Grid::default()
+            }),
+            runs: vec![],
+        };
+        let runs = sweep.runs().unwrap();
+        let configs: Vec<&SimulationConfig> = runs.iter().map(|r| &r.config).collect();
+        let tracks = SharedTracks::new(&configs);
+        assert_eq!((configs.len(), tracks.distinct(), tracks.built()), (8, 4, 0));
+        let rows = outcomes_on(&tracks, &configs, 2, &|| false, |r| Ok(Measures::of(r)), |_| {});
+        assert_eq!(tracks.built(), 4, "one track per speed and seed, built once");
+        for (row, config) in rows.iter().zip(&configs) {
+            let alone = Measures::of(&simulate(config).unwrap());
+            assert_eq!(row.as_ref().unwrap().value, alone, "{config:?}");
+        }
+        let longer = SimulationConfig { duration_s: 7.0, ..short_base() };
+        let other_seed = SimulationConfig { track: configs[1].track.clone(), ..short_base() };
+        let distinct = |c: &[&SimulationConfig]| SharedTracks::new(c).distinct();
+        assert_eq!(distinct(&[&short_base(), &short_base()]), 1);
+        assert_eq!(distinct(&[&short_base(), &longer]), 2);
+        assert_eq!(distinct(&[&short_base(), &other_seed]), 2);
+    }
+
+    /// `mrtrain rig`'s default grid, 8 speeds × 6 currents: 48 runs on 8 tracks.
+    #[test]
+    fn the_default_rig_grid_needs_one_track_per_speed() {
+        let speeds = [80.0, 120.0, 160.0, 200.0, 250.0, 280.0, 320.0, 350.0];
+        let currents = [0.0, 0.4, 0.8, 1.2, 1.6, 2.0];
+        let sweep = crate::rig::rig_sweep(&SimulationConfig::default(), &speeds, &currents, 1.0);
+        let runs = sweep.unwrap().runs().unwrap();
+        let configs: Vec<&SimulationConfig> = runs.iter().map(|r| &r.config).collect();
+        assert_eq!((configs.len(), SharedTracks::new(&configs).distinct()), (48, 8));
+    }
+
     /// The roller-rig grid (thesis ch. 3) is one sweep: speeds × passive-on currents on a creep
     /// base gives the rig's cells (`N_y` at the worse floor point, the EN 14363 flag) bit for bit.
     #[test]
@@ -830,9 +910,8 @@ mod tests {
             runs: vec![],
         };
         let rows = execute(&sweep.runs().unwrap(), 2, &|| false, |_| {}).unwrap();
-        let speeds_m_s = speeds.map(|v| v / 3.6);
         let grid =
-            crate::rig::rig_grid(&base, &speeds_m_s, &currents, 1.0, 2, &|| false, |_| {}).unwrap();
+            crate::rig::rig_grid(&base, &speeds, &currents, 1.0, 2, &|| false, |_| {}).unwrap();
         for (row, cell) in rows.iter().zip(&grid.cells) {
             assert_eq!(
                 (row.columns.speed_m_s, row.columns.current_a),
@@ -965,8 +1044,10 @@ mod tests {
             body_lateral_rms: 0.1 + 0.2,
             body_yaw_rms: 1.0,
             body_roll_rms: 1.0,
+            body_lateral_wd_rms: 1.0,
             truck_lateral_rms: [1.0, 2.0],
             truck_yaw_rms: [1.0, 2.0],
+            truck_lateral_p95_1s_rms: [1.0, 2.0],
             floor_n_y: [f64::NAN; 2],
             floor_wd_rms: [1.0; 2],
             floor_sperling_wz: [1.0; 2],
@@ -1012,6 +1093,8 @@ mod tests {
         assert_eq!(field(1, "body_lateral_rms_m_s2").parse::<f64>().unwrap(), 0.1 + 0.2);
         assert_eq!(field(1, "floor_n_y_1"), "NaN");
         assert_eq!(field(1, "stable"), "true");
+        assert_eq!(field(1, "body_lateral_wd_rms_m_s2"), "1");
+        assert_eq!(field(1, "truck_lateral_p95_1s_rms_2_m_s2"), "2");
         let json = table_json(&rows);
         assert_eq!(json[0]["floor_n_y_1"], serde_json::Value::Null);
         assert_eq!(json[1]["damping"], serde_json::json!(1e5 / 3.0));

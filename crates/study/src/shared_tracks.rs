@@ -1,0 +1,118 @@
+//! One generated track for the runs of a batch that drive over the same track.
+//!
+//! A run's track depends on two inputs only: its track config (kind, spectrum, seed, …) and the
+//! distance the run covers, `V·T` plus the vehicle ([`ValidRun::track_length_m`]: speed,
+//! duration and the wheelset spacing). Runs of a batch whose inputs are equal — the currents or
+//! gains of a grid at one speed and seed, say — share one track: the first of them to start
+//! generates (or reads) it, the others wait for it and reuse it, and it is dropped when the
+//! last of them ends. Two runs share a track only when both inputs are equal to the bit (the
+//! track config compared in its JSON form, which writes every f64 exactly), so a run gives the
+//! same numbers whether it shares its track or builds its own with
+//! [`vehicle::simulation::simulate_until`].
+
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
+
+use vehicle::simulation::{
+    SimulationConfig, SimulationError, SimulationResult, ValidRun, simulate_on_track_until,
+    simulate_until,
+};
+use vehicle::track::Track;
+
+/// The tracks of a batch of runs, each built once, on first use.
+pub(crate) struct SharedTracks {
+    /// Per run, the index of its track (`None`: the config is invalid, and its run says why).
+    track_of: Vec<Option<usize>>,
+    tracks: Vec<Mutex<Slot>>,
+    /// How many tracks were built (generated, read or wrapped) so far: what the tests count.
+    built: AtomicUsize,
+}
+
+/// One track and the runs still to use it.
+struct Slot {
+    track: Option<Arc<Track>>,
+    users_left: usize,
+}
+
+/// The inputs a track is built from: the track config's JSON text and the length's bits.
+fn track_inputs(config: &SimulationConfig) -> Option<(String, u64)> {
+    let length = config.validated().and_then(|run: ValidRun<'_>| run.track_length_m()).ok()?;
+    Some((serde_json::to_string(&config.track).ok()?, length.to_bits()))
+}
+
+impl SharedTracks {
+    /// The tracks of `configs`: runs with equal track inputs share one.
+    pub(crate) fn new(configs: &[&SimulationConfig]) -> Self {
+        let mut index: BTreeMap<(String, u64), usize> = BTreeMap::new();
+        let mut users: Vec<usize> = Vec::new();
+        let track_of = configs
+            .iter()
+            .map(|config| {
+                let inputs = track_inputs(config)?;
+                let next = index.len();
+                let k = *index.entry(inputs).or_insert(next);
+                if k == users.len() {
+                    users.push(0);
+                }
+                users[k] += 1;
+                Some(k)
+            })
+            .collect();
+        let tracks = users
+            .into_iter()
+            .map(|users_left| Mutex::new(Slot { track: None, users_left }))
+            .collect();
+        Self { track_of, tracks, built: AtomicUsize::new(0) }
+    }
+
+    /// How many distinct tracks the runs need.
+    #[cfg(test)]
+    pub(crate) fn distinct(&self) -> usize {
+        self.tracks.len()
+    }
+
+    /// How many tracks were built so far (at most `distinct`).
+    #[cfg(test)]
+    pub(crate) fn built(&self) -> usize {
+        self.built.load(Ordering::Relaxed)
+    }
+
+    /// Runs run `i` (config `config`) on its shared track until `stop()` says so: the same
+    /// result as [`simulate_until`] on `config`.
+    pub(crate) fn simulate_until(
+        &self,
+        i: usize,
+        config: &SimulationConfig,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<SimulationResult, SimulationError> {
+        let Some(k) = self.track_of[i] else {
+            return simulate_until(config, stop);
+        };
+        let track = self.acquire(k, config);
+        let result = track.and_then(|track| simulate_on_track_until(config, &track, stop));
+        self.release(k);
+        result
+    }
+
+    /// Track `k`, built from `config` if no run has built it yet.
+    fn acquire(&self, k: usize, config: &SimulationConfig) -> Result<Arc<Track>, SimulationError> {
+        let mut slot = self.tracks[k].lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(track) = &slot.track {
+            return Ok(Arc::clone(track));
+        }
+        let track = Arc::new(config.validated()?.track()?);
+        self.built.fetch_add(1, Ordering::Relaxed);
+        slot.track = Some(Arc::clone(&track));
+        Ok(track)
+    }
+
+    /// One run of track `k` has ended: the last one drops the track.
+    fn release(&self, k: usize) {
+        let mut slot = self.tracks[k].lock().unwrap_or_else(PoisonError::into_inner);
+        slot.users_left = slot.users_left.saturating_sub(1);
+        if slot.users_left == 0 {
+            slot.track = None;
+        }
+    }
+}
