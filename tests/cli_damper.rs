@@ -326,3 +326,46 @@ fn rig_log_holds_the_rows_of_its_csv() {
         assert!(stderr.contains(flag) && stderr.lines().count() == 1, "{stderr}");
     }
 }
+
+/// FNV-1a (64 bit) of `bytes`: a fingerprint of a whole output.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes
+        .iter()
+        .fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// `damper rig` without sensor noise prints, byte for byte, what it printed before it had noise
+/// options (the fingerprint of commit 9c749a5's output), also with seed 0 and zero deviations
+/// given; force or stroke noise changes the currents it commands (not the stroke it prints), a
+/// seed gives the same output twice, and a negative deviation is refused naming its flag.
+#[test]
+fn rig_sensor_noise_changes_the_run_and_no_noise_is_the_run_before_noise() {
+    let args = ["damper", "rig", "--law", "clipped-nsv", "--freq", "2", "--amp", "0.01"];
+    let run = |extra: &[&str]| {
+        let output = mrtrain(&[&args[..], extra].concat());
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        output.stdout
+    };
+    let quiet = run(&[]);
+    assert_eq!(fnv1a(&quiet), 0xc0b4_9ef6_1830_d9e1, "the output before noise options");
+    let zero = ["--noise-seed", "0", "--noise-displacement", "0", "--noise-force", "0"];
+    assert_eq!(run(&zero), quiet);
+    let column = |csv: &[u8], k: usize| -> Vec<String> {
+        let text = String::from_utf8(csv.to_vec()).unwrap();
+        text.lines().skip(1).map(|l| l.split(',').nth(k).unwrap().to_string()).collect()
+    };
+    for noise in [["--noise-force", "200"], ["--noise-displacement", "1e-4"]] {
+        let noisy = run(&[&noise[..], &["--noise-seed", "7"]].concat());
+        assert_eq!(column(&noisy, 1), column(&quiet, 1), "{noise:?}: the true stroke");
+        let (currents, before) = (column(&noisy, 2), column(&quiet, 2));
+        let changed = currents.iter().zip(&before).filter(|(a, b)| a != b).count();
+        assert!(changed > before.len() / 2, "{noise:?}: {changed} currents changed");
+        assert_eq!(run(&[&noise[..], &["--noise-seed", "7"]].concat()), noisy, "{noise:?}");
+    }
+    for flag in ["--noise-force", "--noise-displacement"] {
+        let output = mrtrain(&[&args[..], &[format!("{flag}=-1").as_str()]].concat());
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(&format!("{flag} -1")) && stderr.lines().count() == 1, "{stderr}");
+    }
+}

@@ -53,7 +53,6 @@ from ._native import (
     sperling,
     suspension_presets,
     stability,
-    rig,
     run_sweep,
     sweep_runs,
     track,
@@ -65,7 +64,7 @@ from ._native import (
 )
 
 from .identify import plot_fit
-from .sweeps import sweep
+from .sweeps import rig, sweep
 from .tuning import TuneResult, pareto_figure, tune
 
 __version__: str = _native.__version__

@@ -73,7 +73,8 @@ __all__ = [
     "compare",
     "simulate_quarter_car",
     "stability",
-    "rig",
+    "rig_runs",
+    "rig_grid",
     "sweep_runs",
     "run_sweep",
     "tune",
@@ -627,7 +628,7 @@ def stability(
     vehicle: str = "thesis",
     modes: int = 3,
 ) -> Dict[str, Any]: ...
-def rig(
+def rig_runs(
     speeds_kmh: Sequence[float],
     currents: Sequence[float],
     *,
@@ -635,8 +636,11 @@ def rig(
     duration_s: float = 30.0,
     vehicle: str = "thesis",
     force_scale: float = 1.0,
-    threads: Optional[int] = None,
-    progress: bool = True,
+) -> List[str]: ...
+def rig_grid(
+    speeds_kmh: Sequence[float],
+    currents: Sequence[float],
+    rows: Sequence[Dict[str, Any]],
 ) -> Dict[str, Any]: ...
 def sweep_runs(description: Optional[_Config] = None) -> List[str]: ...
 def run_sweep(

@@ -1,4 +1,5 @@
-"""Sweeps: one description of many 15-DOF runs, executed by the Rust core, as a tidy table.
+"""Sweeps: one description of many 15-DOF runs, executed by the Rust core, as a tidy table;
+and the roller-rig grid (:func:`rig`), a sweep of its own on the same backends.
 
 A sweep description (the ``study::sweep`` schema, also read by ``mrtrain sweep --config``) is a
 dict, TOML text or a TOML file: ``base`` (a run config) with ``grid`` — ``speeds_kmh``,
@@ -47,9 +48,9 @@ def require(module: str, extra: str, what: str) -> ModuleType:
 
 
 class Progress:
-    """A tqdm bar on stderr, or nothing (``enabled=False``, for scripts): the bars of ``sweep``
-    and ``tune``, and of the extension's ``compare`` and ``rig`` (which open one and step it
-    from their worker threads)."""
+    """A tqdm bar on stderr, or nothing (``enabled=False``, for scripts): the bars of ``sweep``,
+    ``rig`` and ``tune``, and of the extension's ``compare`` (which opens one and steps it from
+    its worker threads)."""
 
     def __init__(self, enabled: bool, total: Optional[int], description: str, unit: str) -> None:
         self.bar: Any = None
@@ -115,6 +116,39 @@ def dask_rows(
     return [row for row in rows if row is not None]
 
 
+def batch_rows(
+    runs: List[str],
+    *,
+    backend: str,
+    client: Optional[Union["distributed.Client", str]],
+    batch_size: int,
+    threads: Optional[int],
+    progress: bool,
+    description: str,
+    unit: str,
+) -> List[Dict[str, Any]]:
+    """The rows of ``runs`` (run descriptions from the extension), in their order, from the
+    backend of :func:`sweep` (its arguments, checked here), with a tqdm bar of ``description``
+    counting ``unit``\ s: what :func:`sweep` and :func:`rig` run."""
+    if backend not in ("local", "dask"):
+        raise ValueError(f"`backend` = {backend!r} must be 'local' or 'dask'")
+    if isinstance(batch_size, bool) or not isinstance(batch_size, int) or batch_size < 1:
+        raise ValueError(f"`batch_size` = {batch_size!r} must be an integer >= 1")
+    if backend == "dask" and client is None:
+        raise ValueError(
+            "backend='dask' needs `client`: a distributed.Client or a scheduler address"
+        )
+    bar = Progress(progress, len(runs), description, unit)
+    try:
+        if backend == "local":
+            callback: Optional[Callable[[], None]] = bar.update if progress else None
+            return _native.run_sweep(runs, threads=threads, progress=callback)
+        assert client is not None
+        return dask_rows(runs, client, batch_size, threads or 1, bar)
+    finally:
+        bar.close()
+
+
 def sweep(
     description: Optional[Description] = None,
     *,
@@ -135,26 +169,71 @@ def sweep(
     failed run raises ``ValueError`` naming the run and the field; Ctrl-C on the local backend
     stops the runs and raises ``KeyboardInterrupt``.
     """
-    if backend not in ("local", "dask"):
-        raise ValueError(f"`backend` = {backend!r} must be 'local' or 'dask'")
-    if isinstance(batch_size, bool) or not isinstance(batch_size, int) or batch_size < 1:
-        raise ValueError(f"`batch_size` = {batch_size!r} must be an integer >= 1")
-    if backend == "dask" and client is None:
-        raise ValueError(
-            "backend='dask' needs `client`: a distributed.Client or a scheduler address"
-        )
     require("pandas", "sweep", "mrtrain.sweep")
     import pandas
 
     runs = _native.sweep_runs(description)
-    bar = Progress(progress, len(runs), "sweep", "run")
-    try:
-        if backend == "local":
-            callback: Optional[Callable[[], None]] = bar.update if progress else None
-            rows = _native.run_sweep(runs, threads=threads, progress=callback)
-        else:
-            assert client is not None
-            rows = dask_rows(runs, client, batch_size, threads or 1, bar)
-    finally:
-        bar.close()
+    rows = batch_rows(
+        runs,
+        backend=backend,
+        client=client,
+        batch_size=batch_size,
+        threads=threads,
+        progress=progress,
+        description="sweep",
+        unit="run",
+    )
     return pandas.DataFrame(rows)
+
+
+def rig(
+    speeds_kmh: Sequence[float],
+    currents: Sequence[float],
+    *,
+    spectrum: Optional[str] = None,
+    duration_s: float = 30.0,
+    vehicle: str = "thesis",
+    force_scale: float = 1.0,
+    backend: str = "local",
+    client: Optional[Union["distributed.Client", str]] = None,
+    batch_size: int = 16,
+    threads: Optional[int] = None,
+    progress: bool = True,
+) -> Dict[str, Any]:
+    """The roller-rig grid of thesis chapter 3 (``mrtrain rig``): passive-on MR dampers at each
+    of ``currents`` (A) and each of ``speeds_kmh``, creep contact, ``duration_s`` per cell on
+    the random track of ``spectrum`` (``"german-low"``, ``"german-high"``, ``"chinese"``), the
+    damper forces scaled by ``force_scale`` (``vehicle``: ``"thesis"`` or ``"creep-default"``).
+
+    The grid is a sweep (``_native.rig_runs``) run by a backend of :func:`sweep` —
+    ``backend="local"`` (Rust threads, the cells of a speed on one shared track) or
+    ``backend="dask"`` (batches of ``batch_size`` cells on ``client``'s workers), with the same
+    ``threads``, ``progress`` (a tqdm bar of the cells) and Ctrl-C behaviour — and both give
+    the same grid bit for bit.
+
+    Returns a dict of NumPy arrays, speeds × currents: ``n_y`` (6·a_YP95 at the worse floor
+    point, NaN without a 5 s window), ``body_wd_rms`` (m/s²), ``bogie_p95_1s_rms`` (m/s²),
+    ``stable`` (EN 14363; False also where the run was too short to tell), and
+    ``best_current`` (per speed the current of lowest ``n_y``, A, NaN without comfort), with
+    ``speed_kmh`` and ``current_a``.
+    """
+    speeds, currents = list(speeds_kmh), list(currents)
+    runs = _native.rig_runs(
+        speeds,
+        currents,
+        spectrum=spectrum,
+        duration_s=duration_s,
+        vehicle=vehicle,
+        force_scale=force_scale,
+    )
+    rows = batch_rows(
+        runs,
+        backend=backend,
+        client=client,
+        batch_size=batch_size,
+        threads=threads,
+        progress=progress,
+        description="rig",
+        unit="cell",
+    )
+    return _native.rig_grid(speeds, currents, rows)

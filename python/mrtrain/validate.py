@@ -39,6 +39,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _native as native
+from .sweeps import rig
 
 # Thesis Table 5.5 (car body RMS) and Table 5.6 (leading truck RMS): System A passive,
 # B clipped NSV, C NSF. Lateral m/s², yaw rad/s², roll rad/s².
@@ -589,8 +590,8 @@ def stability_section(report: Report, settings: Settings) -> None:
                "15-DOF linearised at each speed, its least-damped mode and every eigenvalue.", "")
     rows = _stability_figures(report, list(settings.stability_speeds_kmh))
     report.table(["suspension", "linear critical speed (km/h)"], rows)
-    grid = native.rig(list(settings.rig_speeds_kmh), list(settings.rig_currents_a),
-                      spectrum="chinese", duration_s=settings.rig_duration_s)
+    grid = rig(list(settings.rig_speeds_kmh), list(settings.rig_currents_a),
+               spectrum="chinese", duration_s=settings.rig_duration_s)
     parameters = (f"Thesis vehicle, creep contact, passive-on MR (type-C, Table 4.2), Chinese "
                   f"high-speed spectrum, seed 1, {settings.rig_duration_s:g} s per cell")
     report.add("### Roller-rig grid", "", parameters + ".", "")

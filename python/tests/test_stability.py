@@ -50,3 +50,43 @@ def test_rig_grid_has_a_cell_per_speed_and_current() -> None:
         assert best == grid["current_a"][int(np.nanargmin(row))]
     with pytest.raises(ValueError, match="spectrum"):
         mrtrain.rig([80.0], [0.0], spectrum="german_low")
+    with pytest.raises(ValueError, match="backend"):
+        mrtrain.rig([80.0], [0.0], backend="ray")
+
+
+def test_the_rig_grid_is_its_sweep_rows() -> None:
+    """The grid's cells are the rows of its runs (a sweep with the rig's measures): N_y the worse
+    floor point's, the bogie percentile the worse truck's; rows of another grid are refused."""
+    runs = mrtrain._native.rig_runs([120.0, 160.0], [0.0, 2.0], duration_s=6.0)
+    rows = mrtrain._native.run_sweep(runs)
+    assert [(r["speed_kmh"], r["current_a"], r["contact"]) for r in rows] == [
+        (120.0, 0.0, "creep"), (120.0, 2.0, "creep"), (160.0, 0.0, "creep"), (160.0, 2.0, "creep")
+    ]
+    grid = mrtrain.rig([120.0, 160.0], [0.0, 2.0], duration_s=6.0, progress=False)
+    for k, row in enumerate(rows):
+        s, c = divmod(k, 2)
+        assert grid["n_y"][s, c] == max(row["floor_n_y_1"], row["floor_n_y_2"])
+        assert grid["body_wd_rms"][s, c] == row["body_lateral_wd_rms_m_s2"]
+        bogie = max(row["truck_lateral_p95_1s_rms_1_m_s2"], row["truck_lateral_p95_1s_rms_2_m_s2"])
+        assert grid["bogie_p95_1s_rms"][s, c] == bogie
+    with pytest.raises(ValueError, match="rig cell 0"):
+        mrtrain._native.rig_grid([120.0, 160.0], [0.0, 2.0], rows[1:] + rows[:1])
+
+
+def test_a_dask_local_cluster_gives_exactly_the_local_rig_grid() -> None:
+    distributed = pytest.importorskip(
+        "distributed", reason="dask.distributed is in the `dask` extra: pip install '.[dask]'"
+    )
+    speeds, currents = [120.0, 200.0], [0.0, 1.0, 2.0]
+    local = mrtrain.rig(speeds, currents, duration_s=6.0, progress=False)
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as client:
+        # batches of 4: uneven, and each speed's cells dealt to different workers
+        on_dask = mrtrain.rig(
+            speeds, currents, duration_s=6.0, backend="dask", client=client, batch_size=4,
+            progress=False,
+        )
+    assert local.keys() == on_dask.keys()
+    for name, value in local.items():
+        np.testing.assert_array_equal(on_dask[name], value, err_msg=name, strict=True)

@@ -11,7 +11,7 @@ use mr_model::{
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use study::damper_rig::{RigError, SinusoidStroke};
-use vehicle::simulation::SimulationError;
+use vehicle::simulation::{SensorNoise, SimulationError};
 
 #[derive(Subcommand, Debug)]
 pub enum DamperCommand {
@@ -25,7 +25,8 @@ pub enum DamperCommand {
     Check(CheckArgs),
     /// One MR damper on the test rig in closed loop: a law's controller commands it along the
     /// stroke `x = A sin 2πft` from rest; prints CSV `t [s],displacement [m],current [A],
-    /// desired_force [N],force [N]` of every sample, and logs it as MCAP on request.
+    /// desired_force [N],force [N]` of every sample, and logs it as MCAP on request. The
+    /// controller sees the stroke and the force, with seeded sensor noise on request.
     Rig(RigArgs),
 }
 
@@ -46,6 +47,17 @@ pub struct RigArgs {
     /// Sample interval of the rig and the controller, s.
     #[arg(long, default_value_t = 1e-3)]
     dt: f64,
+    /// Seed of the sensor noise (a 15-DOF run's `sensor_noise.seed`).
+    #[arg(long, default_value_t = 0)]
+    noise_seed: u64,
+    /// Standard deviation of the noise on the stroke the controller sees (LVDT), m (a 15-DOF
+    /// run's `sensor_noise.displacement_m`; 0 = none).
+    #[arg(long, default_value_t = 0.0)]
+    noise_displacement: f64,
+    /// Standard deviation of the noise on the force the controller sees (strain gauge), N (a
+    /// 15-DOF run's `sensor_noise.force_n`; 0 = none).
+    #[arg(long, default_value_t = 0.0)]
+    noise_force: f64,
     /// Also log the run as MCAP here (channels `/<law>/rig` and `/<law>/damper`).
     #[arg(long, value_name = "PATH")]
     mcap: Option<PathBuf>,
@@ -167,7 +179,13 @@ fn run_rig(args: &RigArgs) -> Result<(), CliError> {
         cycles: args.cycles,
         dt_s: args.dt,
     };
-    let record = study::damper_rig::run_law(&args.law, &stroke).map_err(|e| match e {
+    let noise = SensorNoise {
+        seed: args.noise_seed,
+        displacement_m: args.noise_displacement,
+        force_n: args.noise_force,
+        ..SensorNoise::default()
+    };
+    let record = study::damper_rig::run_law(&args.law, &stroke, noise).map_err(|e| match e {
         RigError::Law(e) => CliError::input(format!("--law: {e}")),
         RigError::Run(SimulationError::Invalid(e)) => CliError::input(format!(
             "--{} {}: must be {}",
@@ -183,12 +201,14 @@ fn run_rig(args: &RigArgs) -> Result<(), CliError> {
     record.write_csv(BufWriter::new(std::io::stdout().lock())).map_err(CliError::output)
 }
 
-/// The flag of a [`SinusoidStroke`] field.
+/// The flag of a [`SinusoidStroke`] or [`SensorNoise`] field.
 fn rig_flag(field: &str) -> &str {
     match field {
         "frequency_hz" => "freq",
         "amplitude_m" => "amp",
         "dt_s" => "dt",
+        "sensor_noise.displacement_m" => "noise-displacement",
+        "sensor_noise.force_n" => "noise-force",
         other => other,
     }
 }

@@ -74,7 +74,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(vehicle::suspension_presets, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::track, m)?)?;
     m.add_function(wrap_pyfunction!(stability::stability, m)?)?;
-    m.add_function(wrap_pyfunction!(stability::rig, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::rig_runs, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::rig_grid, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_runs, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::tune, m)?)?;

@@ -6,13 +6,10 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use study::rig::{RigCell, rig_grid};
+use study::rig::{RigCell, RigGrid, rig_sweep};
 use vehicle::simulation::SimulationConfig;
 use vehicle::stability::LinearVehicle;
 use vehicle::track::TrackConfig;
-
-use crate::interrupt::{interrupted, interruptible};
-use crate::progress::Bar;
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -89,32 +86,22 @@ pub fn stability<'py>(
     Ok(result)
 }
 
-/// The roller-rig grid of thesis chapter 3: passive-on MR dampers at each of `currents` (A) and
-/// each of `speeds_kmh`, creep contact, `duration_s` per cell on the random track of `spectrum`
-/// (`"german-low"`, `"german-high"`, `"chinese"`), the damper forces scaled by `force_scale`.
-/// Runs on `threads` threads (default: every core) with the GIL released, with a tqdm bar of
-/// the cells on stderr unless `progress` is False; Ctrl-C stops the cells and raises
-/// `KeyboardInterrupt`.
-///
-/// Returns a dict of NumPy arrays, speeds × currents: `n_y` (6·a_YP95 at the worse floor point,
-/// NaN without a 5 s window), `body_wd_rms` (m/s²), `bogie_p95_1s_rms` (m/s²), `stable` (EN 14363;
-/// False also where the run was too short to tell), and `best_current` (per speed the current of
-/// lowest `n_y`, A, NaN without comfort), with `speed_kmh` and `current_a`.
+/// The runs of the roller-rig grid of thesis chapter 3 (`study::rig::rig_sweep`), speed-major,
+/// each as JSON text (a sweep run, as `sweep_runs` gives them and `run_sweep` runs them, here or
+/// in a Dask worker): passive-on MR dampers at each of `currents` (A) and each of `speeds_kmh`,
+/// creep contact, `duration_s` per cell on the random track of `spectrum` (`"german-low"`,
+/// `"german-high"`, `"chinese"`), the damper forces scaled by `force_scale`.
 #[pyfunction]
-#[pyo3(signature = (speeds_kmh, currents, *, spectrum=None, duration_s=30.0, vehicle="thesis", force_scale=1.0, threads=None, progress=true))]
-#[allow(clippy::too_many_arguments)]
-pub fn rig<'py>(
-    py: Python<'py>,
+#[pyo3(signature = (speeds_kmh, currents, *, spectrum=None, duration_s=30.0, vehicle="thesis", force_scale=1.0))]
+pub fn rig_runs(
     speeds_kmh: Vec<f64>,
     currents: Vec<f64>,
     spectrum: Option<&str>,
     duration_s: f64,
     vehicle: &str,
     force_scale: f64,
-    threads: Option<usize>,
-    progress: bool,
-) -> PyResult<Bound<'py, PyDict>> {
-    let speeds = speeds_m_s(&speeds_kmh, "speeds_kmh")?;
+) -> PyResult<Vec<String>> {
+    speeds_m_s(&speeds_kmh, "speeds_kmh")?;
     if currents.is_empty() || currents.iter().any(|i| !(i.is_finite() && *i >= 0.0)) {
         return Err(PyValueError::new_err(
             "`currents` must be a non-empty list of currents >= 0 A",
@@ -129,20 +116,62 @@ pub fn rig<'py>(
         random.spectrum = study::names::spectrum(name).map_err(value_error)?;
     }
     config.validate().map_err(value_error)?;
-    let threads = threads.unwrap_or_else(study::batch::default_threads).max(1);
-    let bar = Bar::new(py, progress, speeds.len() * currents.len(), "rig", "cell")?;
-    let step = bar.step();
-    let (grid, stopped) = interruptible(py, |stop| {
-        rig_grid(&config, &speeds, &currents, force_scale, threads, stop, |_| step.call(()))
-    });
-    let failed = step.finish();
-    bar.close(py)?;
-    if stopped {
-        return Err(interrupted("rig"));
-    }
-    failed?;
-    let grid = grid.map_err(value_error)?;
-    let (rows, columns) = (speeds.len(), currents.len());
+    let sweep = rig_sweep(&config, &speeds_kmh, &currents, force_scale).map_err(value_error)?;
+    let runs = sweep.runs().map_err(value_error)?;
+    runs.iter().map(|run| serde_json::to_string(run).map_err(value_error)).collect()
+}
+
+/// The roller-rig grid from the rows of its runs (`run_sweep` of `rig_runs(speeds_kmh,
+/// currents, …)`, in that order).
+///
+/// Returns a dict of NumPy arrays, speeds × currents: `n_y` (6·a_YP95 at the worse floor point,
+/// NaN without a 5 s window), `body_wd_rms` (m/s²), `bogie_p95_1s_rms` (m/s²), `stable` (EN 14363;
+/// False also where the run was too short to tell), and `best_current` (per speed the current of
+/// lowest `n_y`, A, NaN without comfort), with `speed_kmh` and `current_a`.
+#[pyfunction]
+pub fn rig_grid<'py>(
+    py: Python<'py>,
+    speeds_kmh: Vec<f64>,
+    currents: Vec<f64>,
+    rows: Vec<Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let speeds = speeds_m_s(&speeds_kmh, "speeds_kmh")?;
+    let cells = rows
+        .iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let item = |name: &str| -> PyResult<Bound<'py, PyAny>> {
+                row.get_item(name)?.ok_or_else(|| {
+                    PyValueError::new_err(format!("`rows[{i}]` has no `{name}`: not a rig row"))
+                })
+            };
+            let number = |name: &str| -> PyResult<f64> {
+                let value = item(name)?;
+                value.extract().map_err(|_| {
+                    PyValueError::new_err(format!(
+                        "`rows[{i}]['{name}']` = {value} is not a number"
+                    ))
+                })
+            };
+            let stable = item("stable")?;
+            let stable: Option<bool> = stable.extract().map_err(|_| {
+                PyValueError::new_err(format!("`rows[{i}]['stable']` = {stable} is not a flag"))
+            })?;
+            Ok(RigCell::new(
+                number("speed_m_s")?,
+                number("current_a")?,
+                [number("floor_n_y_1")?, number("floor_n_y_2")?],
+                number("body_lateral_wd_rms_m_s2")?,
+                [
+                    number("truck_lateral_p95_1s_rms_1_m_s2")?,
+                    number("truck_lateral_p95_1s_rms_2_m_s2")?,
+                ],
+                stable,
+            ))
+        })
+        .collect::<PyResult<Vec<RigCell>>>()?;
+    let grid = RigGrid::of_cells(speeds, currents.clone(), cells).map_err(value_error)?;
+    let (rows, columns) = (grid.speeds_m_s.len(), currents.len());
     let table = |value: &dyn Fn(&RigCell) -> f64| -> Vec<Vec<f64>> {
         (0..rows)
             .map(|s| (0..columns).map(|c| value(&grid.cells[s * columns + c])).collect())

@@ -1,12 +1,14 @@
 //! One MR damper on the test rig in closed loop: a law's controller (a 15-DOF preset's, one
 //! damper's worth) commands the damper while the rig drives it along a sinusoidal stroke
 //! `x = A sin 2πft` from rest; the plant is the controller's own VEP model (`docs/physics.md`
-//! §1) with the velocity amplitude estimated from the stroke, as for a recorded one.
+//! §1) with the velocity amplitude estimated from the stroke, as for a recorded one. The
+//! controller sees the rig's sensors — the stroke (LVDT) and the damper force (strain gauge) —
+//! with the seeded Gaussian noise a 15-DOF run's `sensor_noise` describes ([`SensorNoise`]).
 
 use controller::Controller;
 use mr_model::field;
 use vehicle::simulation::{
-    RigRecord, RigSignals, SimulationError, Suspension, run_damper_rig,
+    RigRecord, RigSignals, SensorNoise, SimulationError, Suspension, run_damper_rig,
     velocity_amplitude_of_record,
 };
 
@@ -77,9 +79,14 @@ pub fn mr_laws() -> Vec<&'static str> {
     Suspension::PRESETS.iter().copied().filter(mr).collect()
 }
 
-/// The MR damper under the law of preset `law` ([`mr_laws`]) on the rig along `stroke`: the
-/// record of every sample.
-pub fn run_law(law: &str, stroke: &SinusoidStroke) -> Result<RigRecord, RigError> {
+/// The MR damper under the law of preset `law` ([`mr_laws`]) on the rig along `stroke`, its
+/// controller seeing the stroke and the force with `noise` (displacement and force deviations;
+/// errors name `sensor_noise.<field>`): the record of every sample (the true signals).
+pub fn run_law(
+    law: &str,
+    stroke: &SinusoidStroke,
+    noise: SensorNoise,
+) -> Result<RigRecord, RigError> {
     let not_mr = || NameError { kind: "MR law", name: law.into(), expected: mr_laws() };
     let Some(Suspension::Mr { controller, .. }) = Suspension::preset(law) else {
         return Err(RigError::Law(not_mr()));
@@ -89,7 +96,8 @@ pub fn run_law(law: &str, stroke: &SinusoidStroke) -> Result<RigRecord, RigError
     let signals = RigSignals::stroke(&displacement, &velocity_amplitude);
     let law_controller = Controller::<f64, 1>::new(controller)
         .map_err(|e| RigError::Run(SimulationError::Controller(e)))?;
-    run_damper_rig(signals, stroke.dt_s, controller.damper, law_controller).map_err(RigError::Run)
+    run_damper_rig(signals, stroke.dt_s, controller.damper, noise, law_controller)
+        .map_err(RigError::Run)
 }
 
 #[cfg(test)]
@@ -105,7 +113,7 @@ mod tests {
     /// estimate's `O((ω dt)²)`.
     #[test]
     fn passive_on_on_the_rig_is_the_forward_model_on_the_stroke() {
-        let record = run_law("passive-on", &STROKE).unwrap();
+        let record = run_law("passive-on", &STROKE, SensorNoise::default()).unwrap();
         assert_eq!(record.len(), 1001, "2 cycles of 500 samples, and the last");
         let current = controller::PassiveOnGains::default().current;
         assert!(record.current.iter().all(|&i| i == current), "{:?}", &record.current[..3]);
@@ -134,11 +142,34 @@ mod tests {
             (SinusoidStroke { cycles: 4000, ..STROKE }, "cycles"),
         ];
         for (stroke, field) in cases {
-            let error = run_law("nsf", &stroke).unwrap_err().to_string();
+            let error = run_law("nsf", &stroke, SensorNoise::default()).unwrap_err().to_string();
             assert!(error.contains(field), "{field}: {error}");
         }
-        let error = run_law("active-nsv", &STROKE).unwrap_err().to_string();
+        let error = run_law("active-nsv", &STROKE, SensorNoise::default()).unwrap_err().to_string();
         assert!(error.contains("active-nsv") && error.contains("clipped-nsv"), "{error}");
         assert!(!mr_laws().contains(&"passive"));
+        let noise = SensorNoise { force_n: -1.0, ..SensorNoise::default() };
+        let error = run_law("nsf", &STROKE, noise).unwrap_err().to_string();
+        assert!(error.contains("sensor_noise.force_n") && error.contains("-1"), "{error}");
+    }
+
+    /// Sensor noise reaches the law and only the law: with displacement and force noise the
+    /// clipped NSV law commands other currents on the same stroke (the record's stroke is the
+    /// true one), the same seed gives the same record and another seed another one; a seed
+    /// with zero deviations is the noiseless run.
+    #[test]
+    fn sensor_noise_changes_what_the_law_commands_and_zero_noise_changes_nothing() {
+        let run = |noise| run_law("clipped-nsv", &STROKE, noise).unwrap();
+        let quiet = run(SensorNoise::default());
+        let noise =
+            SensorNoise { seed: 3, displacement_m: 1e-4, force_n: 200.0, ..SensorNoise::default() };
+        let noisy = run(noise);
+        assert_eq!(noisy.displacement, quiet.displacement, "the true stroke is recorded");
+        let changed = noisy.current.iter().zip(&quiet.current).filter(|(a, b)| a != b).count();
+        assert!(changed > quiet.len() / 2, "{changed} of {} currents changed", quiet.len());
+        assert_ne!(noisy.force, quiet.force);
+        assert_eq!(run(noise), noisy, "seeded: the same draws");
+        assert_ne!(run(SensorNoise { seed: 4, ..noise }), noisy);
+        assert_eq!(run(SensorNoise { seed: 9, ..SensorNoise::default() }), quiet);
     }
 }

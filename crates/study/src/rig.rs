@@ -95,19 +95,26 @@ pub struct RigGrid {
 impl RigGrid {
     /// The grid of `cells`, speed-major over `speeds_m_s` (m/s) × `currents_a` (A) as
     /// [`rig_sweep`] lists its runs, with the best current of each speed; an error when there
-    /// are no currents or the number of cells is not the grid's.
+    /// are no currents, or the cells are not the grid's points in that order.
     pub fn of_cells(
         speeds_m_s: Vec<f64>,
         currents_a: Vec<f64>,
         cells: Vec<RigCell>,
-    ) -> Result<Self, SimulationError> {
+    ) -> Result<Self, GridCellsError> {
         let columns = currents_a.len();
-        if columns == 0 || cells.len() != speeds_m_s.len() * columns {
-            return Err(SimulationError::External(format!(
-                "the rig grid has {} speeds × {columns} currents, not {} cells",
-                speeds_m_s.len(),
-                cells.len()
-            )));
+        let expected = speeds_m_s.len() * columns;
+        if columns == 0 || cells.len() != expected {
+            return Err(GridCellsError::Count { expected, found: cells.len() });
+        }
+        let point = |k: usize| (speeds_m_s[k / columns], currents_a[k % columns]);
+        let misplaced =
+            cells.iter().enumerate().find(|(k, c)| (c.speed_m_s, c.current_a) != point(*k));
+        if let Some((index, cell)) = misplaced {
+            return Err(GridCellsError::Misplaced {
+                index,
+                at: (cell.speed_m_s, cell.current_a),
+                expected: point(index),
+            });
         }
         let best_current = cells
             .chunks(columns)
@@ -122,6 +129,47 @@ impl RigGrid {
         Ok(Self { speeds_m_s, currents_a, cells, best_current })
     }
 }
+
+/// Why cells do not make a grid ([`RigGrid::of_cells`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum GridCellsError {
+    /// Not one cell per speed and current (or no currents).
+    Count {
+        /// Speeds × currents.
+        expected: usize,
+        /// Cells given.
+        found: usize,
+    },
+    /// A cell at another grid point than its place's (rows of another grid, or reordered).
+    Misplaced {
+        /// The cell's index.
+        index: usize,
+        /// Its speed (m/s) and current (A).
+        at: (f64, f64),
+        /// The speed (m/s) and current (A) of its place.
+        expected: (f64, f64),
+    },
+}
+
+impl std::fmt::Display for GridCellsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Count { expected, found } => {
+                write!(
+                    f,
+                    "rig grid: {found} cells for {expected} (speeds × currents, at least one current)"
+                )
+            }
+            Self::Misplaced { index, at, expected } => write!(
+                f,
+                "rig cell {index} is at {} m/s and {} A, not at the grid's {} m/s and {} A",
+                at.0, at.1, expected.0, expected.1
+            ),
+        }
+    }
+}
+
+impl std::error::Error for GridCellsError {}
 
 /// The grid as a sweep: `base` with contact forced to creep, its damper scaled by
 /// `force_scale` (> 0; 1 = type C) in the plant and in the controller (the controller's other
@@ -185,11 +233,10 @@ pub fn rig_grid(
     let runs = rig_sweep(base, speeds_kmh, currents, force_scale)?.runs().map_err(unwrap)?;
     let rows = execute(&runs, threads, stop, done).map_err(unwrap)?;
     let speeds_m_s = runs.iter().step_by(currents.len()).map(|r| r.columns.speed_m_s);
-    RigGrid::of_cells(
-        speeds_m_s.collect(),
-        currents.to_vec(),
-        rows.iter().map(RigCell::of).collect(),
-    )
+    let cells = rows.iter().map(RigCell::of).collect();
+    // The rows are the sweep's own runs, in its order: the cells are the grid's points.
+    RigGrid::of_cells(speeds_m_s.collect(), currents.to_vec(), cells)
+        .map_err(|e| SimulationError::External(e.to_string()))
 }
 
 #[cfg(test)]
@@ -251,6 +298,28 @@ mod tests {
             assert_eq!(cell.stable, Some(stable), "{cell:?}");
         }
         assert_eq!(grid.best_current, [Some(0), Some(0)]);
+    }
+
+    /// A cell takes the worse floor point's `N_y` (none when neither was measured) and the worse
+    /// truck's percentile (0 when neither was); the grid takes exactly its own points in
+    /// speed-major order, its best current per speed the one of lowest `N_y`.
+    #[test]
+    fn cells_come_from_the_measures_and_the_grid_takes_only_its_own_points() {
+        let cell = |v, i, n_y| RigCell::new(v, i, n_y, 0.1, [0.5, f64::NAN], Some(true));
+        let first = cell(10.0, 0.0, [1.0, 2.0]);
+        assert_eq!((first.n_y, first.bogie_p95_1s_rms), (Some(2.0), 0.5));
+        let unmeasured = RigCell::new(10.0, 1.0, [f64::NAN; 2], 0.1, [f64::NAN; 2], None);
+        assert_eq!((unmeasured.n_y, unmeasured.bogie_p95_1s_rms), (None, 0.0));
+        let cells =
+            vec![first, unmeasured, cell(20.0, 0.0, [3.0, 1.0]), cell(20.0, 1.0, [2.5, 0.0])];
+        let (speeds, currents) = (vec![10.0, 20.0], vec![0.0, 1.0]);
+        let grid = RigGrid::of_cells(speeds.clone(), currents.clone(), cells.clone()).unwrap();
+        assert_eq!(grid.best_current, [Some(0), Some(1)]);
+        let mut swapped = cells.clone();
+        swapped.swap(0, 1);
+        let error = RigGrid::of_cells(speeds.clone(), currents.clone(), swapped).unwrap_err();
+        assert!(error.to_string().starts_with("rig cell 0 is at 10 m/s and 1 A"), "{error}");
+        assert!(RigGrid::of_cells(speeds, currents, cells[..3].to_vec()).is_err());
     }
 
     /// Told to stop after a few asks, a grid of 60 s cells (each asked about 235 times when it

@@ -6,7 +6,7 @@ use controller::{LawConfig, ViscousGains};
 use vehicle::lateral::dof;
 use vehicle::signal::rms;
 use vehicle::simulation::{
-    QuarterCarResult, QuarterCarSimulation, RigRecord, RigSignals, SimulationConfig,
+    QuarterCarResult, QuarterCarSimulation, RigRecord, RigSignals, SensorNoise, SimulationConfig,
     SimulationError, SimulationResult, Suspension, run_damper_rig, simulate, simulate_quarter_car,
     velocity_amplitude_of_record, write_csv, write_mcap,
 };
@@ -146,7 +146,8 @@ fn damper_rig_mcap_log_reads_back_every_sample_bit_for_bit() {
         panic!("clipped-nsv is an MR preset")
     };
     let law = controller::Controller::<f64, 1>::new(controller).unwrap();
-    let record = run_damper_rig(signals, dt, controller.damper, law).unwrap();
+    let noise = SensorNoise::default();
+    let record = run_damper_rig(signals, dt, controller.damper, noise, law).unwrap();
     let path = std::env::temp_dir().join(format!("mrtrain-test-rig-{}.mcap", std::process::id()));
     let written = record.write_mcap("clipped-nsv", &path).unwrap();
     assert_eq!((record.len(), written as usize), (800, 2 * 800));
