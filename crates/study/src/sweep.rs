@@ -499,7 +499,7 @@ impl Measures {
 
 /// Every run of `configs` on up to `threads` threads, measured by `measure`, in the order of
 /// `configs`; `done(index)` is called as each run finishes (progress). Runs with the same track
-/// inputs share one generated track ([`crate::shared_tracks`]; the first run of a track counts
+/// inputs share one generated track (`shared_tracks`; the first run of a track counts
 /// its generation in its wall time), with the numbers each run gives alone. A failed run is an
 /// error in its slot (the other runs still run). Once `stop()` says so, the runs under way stop
 /// and the others do not start: their slots hold [`SimulationError::Interrupted`] ([`run_all`]).
