@@ -66,6 +66,33 @@ impl SharedTracks {
         Self { track_of, tracks, built: AtomicUsize::new(0) }
     }
 
+    /// The order to start the runs in on `threads` threads: the runs grouped by track (in the
+    /// order of first use; a run without a track alone), and the groups taken `threads` at a
+    /// time, their runs dealt in turn — so the threads start on different tracks and build them
+    /// side by side instead of waiting for one, and about `threads` tracks are alive at once.
+    pub(crate) fn start_order(&self, threads: usize) -> Vec<usize> {
+        let mut groups: Vec<Vec<usize>> = Vec::new();
+        let mut group_of_track: Vec<Option<usize>> = vec![None; self.tracks.len()];
+        for (i, track) in self.track_of.iter().enumerate() {
+            match track.map(|k| (k, group_of_track[k])) {
+                Some((_, Some(g))) => groups[g].push(i),
+                Some((k, None)) => {
+                    group_of_track[k] = Some(groups.len());
+                    groups.push(vec![i]);
+                }
+                None => groups.push(vec![i]),
+            }
+        }
+        let mut order = Vec::with_capacity(self.track_of.len());
+        for chunk in groups.chunks(threads.max(1)) {
+            let longest = chunk.iter().map(Vec::len).max().unwrap_or(0);
+            for turn in 0..longest {
+                order.extend(chunk.iter().filter_map(|group| group.get(turn)));
+            }
+        }
+        order
+    }
+
     /// How many distinct tracks the runs need.
     #[cfg(test)]
     pub(crate) fn distinct(&self) -> usize {

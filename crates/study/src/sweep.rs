@@ -500,7 +500,8 @@ impl Measures {
 /// Every run of `configs` on up to `threads` threads, measured by `measure`, in the order of
 /// `configs`; `done(index)` is called as each run finishes (progress). Runs with the same track
 /// inputs share one generated track (`shared_tracks`; the first run of a track counts
-/// its generation in its wall time), with the numbers each run gives alone. A failed run is an
+/// its generation in its wall time), with the numbers each run gives alone; the runs are
+/// started track by track, the threads on different tracks. A failed run is an
 /// error in its slot (the other runs still run). Once `stop()` says so, the runs under way stop
 /// and the others do not start: their slots hold [`SimulationError::Interrupted`] ([`run_all`]).
 pub fn outcomes<M: Send>(
@@ -522,11 +523,19 @@ fn outcomes_on<M: Send>(
     measure: impl Fn(&SimulationResult) -> Result<M, SimulationError> + Sync,
     done: impl Fn(usize) + Sync,
 ) -> Vec<Result<Timed<M>, SimulationError>> {
-    run_all(configs.len(), threads, stop, |i| {
+    let order = tracks.start_order(threads);
+    let started = run_all(configs.len(), threads, stop, |j| {
+        let i = order[j];
         let outcome = tracks.simulate_until(i, configs[i], stop).and_then(|r| measure(&r));
         done(i);
         outcome
-    })
+    });
+    let mut outcomes: Vec<Option<Result<Timed<M>, SimulationError>>> =
+        (0..configs.len()).map(|_| None).collect();
+    for (i, outcome) in order.into_iter().zip(started) {
+        outcomes[i] = Some(outcome);
+    }
+    outcomes.into_iter().flatten().collect()
 }
 
 /// One row of the table: the run's columns, its measures and its wall time.
@@ -881,6 +890,17 @@ mod tests {
         assert_eq!(distinct(&[&short_base(), &short_base()]), 1);
         assert_eq!(distinct(&[&short_base(), &longer]), 2);
         assert_eq!(distinct(&[&short_base(), &other_seed]), 2);
+    }
+
+    /// Two threads start on two different tracks: the runs of tracks 1 and 2 dealt in turn,
+    /// then those of track 3; every run once.
+    #[test]
+    fn runs_start_track_by_track_two_tracks_at_a_time() {
+        let at = |kmh: f64| SimulationConfig { speed_m_s: kmh / 3.6, ..short_base() };
+        let (a, b, c) = (at(120.0), at(160.0), at(200.0));
+        let configs = [&a, &a, &a, &b, &b, &c, &c];
+        assert_eq!(SharedTracks::new(&configs).start_order(2), [0, 3, 1, 4, 2, 5, 6]);
+        assert_eq!(SharedTracks::new(&configs).start_order(1), [0, 1, 2, 3, 4, 5, 6]);
     }
 
     /// `mrtrain rig`'s default grid, 8 speeds × 6 currents: 48 runs on 8 tracks.
