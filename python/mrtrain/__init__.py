@@ -53,7 +53,8 @@ from ._native import (
     sperling,
     suspension_presets,
     stability,
-    rig,
+    rig_grid,
+    rig_runs,
     run_sweep,
     sweep_runs,
     track,
@@ -65,7 +66,7 @@ from ._native import (
 )
 
 from .identify import plot_fit
-from .sweeps import sweep
+from .sweeps import rig, sweep
 from .tuning import TuneResult, pareto_figure, tune
 
 __version__: str = _native.__version__
@@ -137,6 +138,8 @@ __all__ = [
     "suspension_presets",
     "stability",
     "rig",
+    "rig_grid",
+    "rig_runs",
     "run_sweep",
     "sweep",
     "sweep_runs",
