@@ -1,11 +1,14 @@
 """Every ```python block of the README runs as written against the installed package.
 
-Each block is executed in a fresh namespace, in a temporary working directory (so a snippet that
-writes files leaves nothing in the repository). A block that raises fails the test, and its
+Each block is run as a script (``python block.py``, warnings as errors), as a reader who pastes
+it into a file would run it, in a temporary working directory (so a snippet that writes files
+leaves nothing in the repository). A block that fails fails the test with its output, and its
 traceback names the README's line.
 """
 
 import re
+import subprocess
+import sys
 from pathlib import Path
 from typing import List, Tuple
 
@@ -49,10 +52,15 @@ def test_the_readme_has_python_blocks() -> None:
 
 
 @pytest.mark.parametrize("line, source", BLOCKS, ids=[f"README.md:{line}" for line, _ in BLOCKS])
-def test_readme_python_block_runs(
-    line: int, source: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    monkeypatch.chdir(tmp_path)
-    # Padded so that a traceback names the README's own line numbers.
-    code = compile("\n" * (line - 1) + source, str(README), "exec")
-    exec(code, {"__name__": "__readme__"})  # the README's own snippet
+def test_readme_python_block_runs(line: int, source: str, tmp_path: Path) -> None:
+    script = tmp_path / "README.md"
+    # Named and padded so that a traceback names the README and its own line numbers.
+    script.write_text("\n" * (line - 1) + source, encoding="utf-8")
+    run = subprocess.run(
+        [sys.executable, "-W", "error", str(script)],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert run.returncode == 0, f"README.md:{line} failed:\n{run.stdout}\n{run.stderr}"
