@@ -3,11 +3,14 @@
 //! ± sample standard deviation over the seeds.
 
 use serde::Serialize;
-use vehicle::simulation::{SimulationError, SimulationResult, Summary, Suspension};
-use vehicle::track::TrackConfig;
+use vehicle::simulation::{
+    SimulationConfig, SimulationError, SimulationResult, Summary, Suspension,
+};
+use vehicle::track::{Track, TrackConfig};
 
 use crate::batch::run_all;
 use crate::run::Run;
+use crate::shared_tracks::SharedTracks;
 
 /// The suspensions a comparison runs when none are named: the passive reference of thesis
 /// Table 5.5, the MR dampers at zero current, and its two MR laws (clipped NSV, NSF).
@@ -179,16 +182,26 @@ impl Comparison {
                 runs.push((label.clone(), seed, run));
             }
         }
-        let outcomes = run_all(runs.len(), threads, stop, |i| {
+        let simulate = |i: usize, track: &Track| {
             let (label, seed, run) = &runs[i];
             let outcome = if keep_records {
-                run.simulate_until(stop).map(|r| (r.summary.clone(), Some(r)))?
+                run.simulate_on(track, stop).map(|r| (r.summary.clone(), Some(r)))?
             } else {
-                (run.summarise_until(stop)?, None)
+                (run.summarise_on(track, stop)?, None)
             };
             done(label, *seed);
             Ok(outcome)
-        });
+        };
+        // Every suspension of a seed runs on the same track: given rails, or the seed's random
+        // track generated once for all of them.
+        let outcomes = match &base.rails {
+            Some(rails) => run_all(runs.len(), threads, stop, |i| simulate(i, rails)),
+            None => {
+                let configs: Vec<&SimulationConfig> =
+                    runs.iter().map(|(_, _, run)| &run.config).collect();
+                SharedTracks::new(&configs).run_all(&configs, threads, stop, simulate)
+            }
+        };
         let mut compared = Vec::with_capacity(runs.len());
         for ((label, seed, _), outcome) in runs.into_iter().zip(outcomes) {
             let timed = outcome.map_err(|error| ComparisonError::Run {

@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use vehicle::simulation::{SimulationConfig, SimulationError, SimulationResult, Summary, ValidRun};
+use vehicle::simulation::{SimulationConfig, SimulationError, SimulationResult, Summary};
 use vehicle::track::Track;
 
 /// A run: its configuration and the rails given apart from it, if any.
@@ -29,27 +29,45 @@ impl Run {
         &self,
         stop: &dyn Fn() -> bool,
     ) -> Result<SimulationResult, SimulationError> {
-        self.on_track(|run, track| run.simulate_until(run.build(track)?, stop))
+        self.on_track(|track| self.simulate_on(track, stop))
     }
 
     /// [`Run::simulate_until`] summarised as it runs, keeping no record (memory does not grow
     /// with the duration beyond what ride comfort needs); the summary is the record's, bit for
     /// bit.
     pub fn summarise_until(&self, stop: &dyn Fn() -> bool) -> Result<Summary, SimulationError> {
-        self.on_track(|run, track| {
-            run.simulate_streaming_until(run.build(track)?, (), stop).map(|(summary, ())| summary)
-        })
+        self.on_track(|track| self.summarise_on(track, stop))
     }
 
-    /// `simulate(validated config, track)` on the given rails, else on the configured track.
+    /// [`Run::simulate_until`] on `track` (the run's rails, or its configured track built once
+    /// for a batch).
+    pub(crate) fn simulate_on(
+        &self,
+        track: &Track,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<SimulationResult, SimulationError> {
+        let run = self.config.validated()?;
+        run.simulate_until(run.build(track)?, stop)
+    }
+
+    /// [`Run::summarise_until`] on `track`.
+    pub(crate) fn summarise_on(
+        &self,
+        track: &Track,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<Summary, SimulationError> {
+        let run = self.config.validated()?;
+        run.simulate_streaming_until(run.build(track)?, (), stop).map(|(summary, ())| summary)
+    }
+
+    /// `simulate(track)` on the given rails, else on the configured track.
     fn on_track<R>(
         &self,
-        simulate: impl FnOnce(&ValidRun<'_>, &Track) -> Result<R, SimulationError>,
+        simulate: impl FnOnce(&Track) -> Result<R, SimulationError>,
     ) -> Result<R, SimulationError> {
-        let run = self.config.validated()?;
         match &self.rails {
-            Some(track) => simulate(&run, track),
-            None => simulate(&run, &run.track()?),
+            Some(track) => simulate(track),
+            None => simulate(&self.config.validated()?.track()?),
         }
     }
 }

@@ -8,17 +8,17 @@
 //! last of them ends. Two runs share a track only when both inputs are equal to the bit (the
 //! track config compared in its JSON form, which writes every f64 exactly), so a run gives the
 //! same numbers whether it shares its track or builds its own with
-//! [`vehicle::simulation::simulate_until`].
+//! [`vehicle::simulation::simulate_until`]. The sweeps ([`crate::sweep::outcomes`]) and the
+//! comparison ([`crate::comparison`]) run their batches through it.
 
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
 
-use vehicle::simulation::{
-    SimulationConfig, SimulationError, SimulationResult, ValidRun, simulate_on_track_until,
-    simulate_until,
-};
+use vehicle::simulation::{SimulationConfig, SimulationError, ValidRun};
 use vehicle::track::Track;
+
+use crate::batch::{Timed, run_all};
 
 /// The tracks of a batch of runs, each built once, on first use.
 pub(crate) struct SharedTracks {
@@ -105,19 +105,41 @@ impl SharedTracks {
         self.built.load(Ordering::Relaxed)
     }
 
-    /// Runs run `i` (config `config`) on its shared track until `stop()` says so: the same
-    /// result as [`simulate_until`] on `config`.
-    pub(crate) fn simulate_until(
+    /// Every run `i` of `configs` (the configs these tracks were made for) on up to `threads`
+    /// threads ([`run_all`]), started in [`SharedTracks::start_order`], `run(i, track)` given
+    /// the run's shared track; the outcomes in run order.
+    pub(crate) fn run_all<R: Send>(
+        &self,
+        configs: &[&SimulationConfig],
+        threads: usize,
+        stop: &(dyn Fn() -> bool + Sync),
+        run: impl Fn(usize, &Track) -> Result<R, SimulationError> + Sync,
+    ) -> Vec<Result<Timed<R>, SimulationError>> {
+        let order = self.start_order(threads);
+        let started = run_all(order.len(), threads, stop, |j| {
+            self.on_track(order[j], configs[order[j]], &run)
+        });
+        let mut outcomes: Vec<Option<Result<Timed<R>, SimulationError>>> =
+            (0..configs.len()).map(|_| None).collect();
+        for (i, outcome) in order.into_iter().zip(started) {
+            outcomes[i] = Some(outcome);
+        }
+        outcomes.into_iter().flatten().collect()
+    }
+
+    /// `run(i, track)` on run `i`'s shared track (config `config`), built if no run has built
+    /// it yet; a run without a shared track (an invalid config) builds its own, or says why not.
+    fn on_track<R>(
         &self,
         i: usize,
         config: &SimulationConfig,
-        stop: &dyn Fn() -> bool,
-    ) -> Result<SimulationResult, SimulationError> {
+        run: impl Fn(usize, &Track) -> Result<R, SimulationError>,
+    ) -> Result<R, SimulationError> {
         let Some(k) = self.track_of[i] else {
-            return simulate_until(config, stop);
+            return run(i, &config.validated()?.track()?);
         };
         let track = self.acquire(k, config);
-        let result = track.and_then(|track| simulate_on_track_until(config, &track, stop));
+        let result = track.and_then(|track| run(i, &track));
         self.release(k);
         result
     }

@@ -24,10 +24,12 @@ use serde::{Deserialize, Serialize};
 use vehicle::contact::ContactModel;
 use vehicle::lateral::dof;
 use vehicle::signal::rms;
-use vehicle::simulation::{SimulationConfig, SimulationError, SimulationResult, Suspension};
+use vehicle::simulation::{
+    SimulationConfig, SimulationError, SimulationResult, Suspension, simulate_on_track_until,
+};
 use vehicle::track::TrackConfig;
 
-use crate::batch::{Timed, run_all};
+use crate::batch::Timed;
 use crate::names::NameError;
 use crate::shared_tracks::SharedTracks;
 use crate::tune::{Actuation, TunedLaw};
@@ -523,19 +525,11 @@ fn outcomes_on<M: Send>(
     measure: impl Fn(&SimulationResult) -> Result<M, SimulationError> + Sync,
     done: impl Fn(usize) + Sync,
 ) -> Vec<Result<Timed<M>, SimulationError>> {
-    let order = tracks.start_order(threads);
-    let started = run_all(configs.len(), threads, stop, |j| {
-        let i = order[j];
-        let outcome = tracks.simulate_until(i, configs[i], stop).and_then(|r| measure(&r));
+    tracks.run_all(configs, threads, stop, |i, track| {
+        let outcome = simulate_on_track_until(configs[i], track, stop).and_then(|r| measure(&r));
         done(i);
         outcome
-    });
-    let mut outcomes: Vec<Option<Result<Timed<M>, SimulationError>>> =
-        (0..configs.len()).map(|_| None).collect();
-    for (i, outcome) in order.into_iter().zip(started) {
-        outcomes[i] = Some(outcome);
-    }
-    outcomes.into_iter().flatten().collect()
+    })
 }
 
 /// One row of the table: the run's columns, its measures and its wall time.
