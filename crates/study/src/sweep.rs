@@ -505,7 +505,7 @@ impl Measures {
 /// its generation in its wall time), with the numbers each run gives alone; the runs are
 /// started track by track, the threads on different tracks. A failed run is an
 /// error in its slot (the other runs still run). Once `stop()` says so, the runs under way stop
-/// and the others do not start: their slots hold [`SimulationError::Interrupted`] ([`run_all`]).
+/// and the others do not start: their slots hold [`SimulationError::Interrupted`] ([`crate::batch::run_all`]).
 pub fn outcomes<M: Send>(
     configs: &[&SimulationConfig],
     threads: usize,
