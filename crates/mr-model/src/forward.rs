@@ -157,6 +157,10 @@ impl std::error::Error for StepError {}
 /// assert_eq!(state, before);
 /// # Ok::<(), mr_model::StepError>(())
 /// ```
+// Inlined into its callers (the controller's prediction, the plant's dampers): the call's
+// register saves and the input checks the caller has already made cost 60 of each step's ~340
+// instructions (scripts/callgrind-controller.sh: 4-damper NSV tick 3818 -> 3574).
+#[inline(always)]
 pub fn step<T: Real>(
     params: &VepParams<T>,
     state: &mut DamperState<T>,

@@ -111,38 +111,21 @@ impl Noise {
         Self { rng: ChaCha8Rng::seed_from_u64(config.seed), config, silent }
     }
 
+    /// One draw of a zero-mean Gaussian with standard deviation `deviation`.
     #[inline(always)]
     fn gaussian(&mut self, deviation: f64) -> f64 {
-        if deviation == 0.0 {
-            return 0.0;
-        }
         let u1: f64 = 1.0 - self.rng.random::<f64>();
         let u2: f64 = self.rng.random::<f64>();
         deviation * (-2.0 * u1.ln()).sqrt() * (core::f64::consts::TAU * u2).cos()
     }
 
-    /// Adds noise to every signal present, in a fixed order (displacement, force, body velocity,
-    /// body acceleration, bogie velocity, bogie acceleration) so a seed gives the same draws on
-    /// every plant.
+    /// Adds noise to every signal present whose deviation is not 0, in a fixed order
+    /// (displacement, force, body velocity, body acceleration, bogie velocity, bogie
+    /// acceleration) so a seed gives the same draws on every plant. A signal without noise is
+    /// left exactly as sampled (not even `+ 0.0`, which would turn −0.0 into +0.0).
     #[inline(always)]
     fn corrupt(&mut self, signals: &mut DamperSignals<f64>) {
         if self.silent {
-            // Every draw is 0: each signal becomes `x + 0.0`, which is `x` except that −0.0
-            // turns into +0.0 — kept, so that a silent run is bit for bit the noisy path with
-            // zero deviations, without its per-signal branches.
-            for value in [
-                &mut signals.displacement,
-                &mut signals.force,
-                &mut signals.body_velocity,
-                &mut signals.body_acceleration,
-                &mut signals.bogie_velocity,
-                &mut signals.bogie_acceleration,
-            ]
-            .into_iter()
-            .flatten()
-            {
-                *value += 0.0;
-            }
             return;
         }
         let c = self.config;
@@ -154,7 +137,9 @@ impl Noise {
             (&mut signals.bogie_velocity, c.velocity_m_s),
             (&mut signals.bogie_acceleration, c.bogie_acceleration_m_s2),
         ] {
-            if let Some(value) = signal {
+            if let Some(value) = signal
+                && deviation != 0.0
+            {
                 *value += self.gaussian(deviation);
             }
         }
