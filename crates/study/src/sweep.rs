@@ -25,9 +25,10 @@ use vehicle::contact::ContactModel;
 use vehicle::lateral::dof;
 use vehicle::signal::rms;
 use vehicle::simulation::{
-    SimulationConfig, SimulationError, SimulationResult, Suspension, simulate_on_track_until,
+    RowSink, SimulationConfig, SimulationError, SimulationResult, Summary, Suspension, WIDTH,
+    offset,
 };
-use vehicle::track::TrackConfig;
+use vehicle::track::{Track, TrackConfig};
 
 use crate::batch::Timed;
 use crate::names::NameError;
@@ -443,41 +444,26 @@ pub struct Measures {
 }
 
 impl Measures {
-    /// The measures of a run.
-    pub fn of(result: &SimulationResult) -> Self {
-        let s = &result.summary;
-        let fs = 1.0 / result.config.dt_s;
+    /// The measures of a run from its summary and the series its sweep kept.
+    pub fn of(run: &RunOutput) -> Self {
+        let (s, series, fs) = (&run.summary, &run.series, run.fs);
         let comfort = |f: fn(&vehicle::simulation::FloorComfort) -> f64| {
             s.floor_comfort.as_ref().map_or([f64::NAN; 2], |c| [f(&c[0]), f(&c[1])])
         };
-        let floor_wd_rms = [0, 1].map(|truck| {
-            match window_rms(result.record.floor_acceleration(truck), fs, Weighting::Wd) {
+        let floor_wd_rms =
+            series.floor.each_ref().map(|floor| match window_rms(floor, fs, Weighting::Wd) {
                 Ok(windows) if !windows.is_empty() => {
                     (windows.iter().map(|r| r * r).sum::<f64>() / windows.len() as f64).sqrt()
                 }
                 _ => f64::NAN,
-            }
-        });
-        let body_lateral_wd_rms = WeightingFilter::new(Weighting::Wd, fs)
-            .map_or(f64::NAN, |filter| {
-                rms(&filter.apply(result.record.acceleration(dof::BODY_LATERAL)))
             });
+        let body_lateral_wd_rms = WeightingFilter::new(Weighting::Wd, fs)
+            .map_or(f64::NAN, |filter| rms(&filter.apply(&series.body_lateral)));
         let second = (fs.round() as usize).max(1);
-        let truck_lateral_p95_1s_rms = dof::TRUCK_LATERAL.map(|i| {
-            let rms_1s: Vec<f64> =
-                result.record.acceleration(i).chunks_exact(second).map(rms).collect();
+        let truck_lateral_p95_1s_rms = series.truck_lateral.each_ref().map(|truck| {
+            let rms_1s: Vec<f64> = truck.chunks_exact(second).map(rms).collect();
             percentile(&rms_1s, 0.95).unwrap_or(f64::NAN)
         });
-        let peak_force_n = (0..4)
-            .flat_map(|d| result.record.damper(d, 2).iter())
-            .fold(0.0f64, |m, f| m.max(f.abs()));
-        let peak_stroke_m = (0..4)
-            .map(|d| {
-                let x = result.record.damper(d, 0);
-                let rest = x.first().copied().unwrap_or(0.0);
-                x.iter().fold(0.0f64, |m, x| m.max((x - rest).abs()))
-            })
-            .fold(0.0f64, f64::max);
         Self {
             body_lateral_rms: s.body_lateral_rms,
             body_yaw_rms: s.body_yaw_rms,
@@ -489,12 +475,109 @@ impl Measures {
             floor_n_y: comfort(|c| c.n_y),
             floor_wd_rms,
             floor_sperling_wz: comfort(|c| c.sperling_wz),
-            peak_force_n,
-            peak_stroke_m,
+            peak_force_n: series.peak_force_n,
+            peak_stroke_m: series.peak_stroke_m,
             damper_force_rms_n: s.damper_force_rms[0],
             clipped_fraction: s.clipped_fraction,
             bogie_worst_ratio: s.bogie_stability.as_ref().map_or(f64::NAN, |b| b.worst_ratio),
             stable: s.bogie_stability.as_ref().map(|b| b.stable),
+        }
+    }
+}
+
+/// What a sweep keeps of a run as it runs (a [`RowSink`]): the series its [`Measures`] filter
+/// whole — the car-body lateral acceleration, the two floor points' and the two trucks' lateral
+/// accelerations, 40 bytes per step against a full record row's 424 — and the running damper
+/// peaks.
+#[derive(Clone, Debug, Default)]
+pub struct MeasureRows {
+    /// Car-body lateral acceleration `ÿ_c`, m/s².
+    body_lateral: Vec<f64>,
+    /// Lateral acceleration at the floor points over the leading / trailing truck, m/s².
+    floor: [Vec<f64>; 2],
+    /// Truck lateral accelerations `ÿ_t1, ÿ_t2`, m/s².
+    truck_lateral: [Vec<f64>; 2],
+    /// Largest |damper force| so far, N.
+    peak_force_n: f64,
+    /// Each damper's displacement in the first row, m (the stroke's zero).
+    rest_displacement_m: Option<[f64; 4]>,
+    /// Largest |x_rel − x_rel(0)| so far, m.
+    peak_stroke_m: f64,
+}
+
+impl MeasureRows {
+    /// Empty, with room for `steps` rows.
+    pub fn with_capacity(steps: usize) -> Self {
+        let series = || [Vec::with_capacity(steps), Vec::with_capacity(steps)];
+        Self {
+            body_lateral: Vec::with_capacity(steps),
+            floor: series(),
+            truck_lateral: series(),
+            ..Self::default()
+        }
+    }
+
+    /// The rows of a recorded run (the same as the rows pushed while it ran).
+    pub fn of_record(result: &SimulationResult) -> Self {
+        let record = &result.record;
+        let mut rows = Self::with_capacity(record.len());
+        for n in 0..record.len() {
+            rows.push(&record.row(n));
+        }
+        rows
+    }
+}
+
+impl RowSink for MeasureRows {
+    #[inline]
+    fn push(&mut self, row: &[f64; WIDTH]) {
+        self.body_lateral.push(row[offset::ACCELERATION + dof::BODY_LATERAL]);
+        for truck in 0..2 {
+            self.floor[truck].push(row[offset::FLOOR + truck]);
+            self.truck_lateral[truck].push(row[offset::ACCELERATION + dof::TRUCK_LATERAL[truck]]);
+        }
+        let signal = |damper: usize, s: usize| row[offset::DAMPER + 5 * damper + s];
+        let displacement: [f64; 4] = core::array::from_fn(|d| signal(d, 0));
+        let rest = *self.rest_displacement_m.get_or_insert(displacement);
+        for d in 0..4 {
+            self.peak_force_n = self.peak_force_n.max(signal(d, 2).abs());
+            self.peak_stroke_m = self.peak_stroke_m.max((displacement[d] - rest[d]).abs());
+        }
+    }
+}
+
+/// A run as a sweep keeps it: its summary (computed online), the series its measures need and
+/// the sample rate.
+#[derive(Clone, Debug)]
+pub struct RunOutput {
+    /// The run's summary (the record's, bit for bit).
+    pub summary: Summary,
+    /// The series and peaks [`Measures::of`] reads.
+    pub series: MeasureRows,
+    /// Sample rate of the series, Hz (`1 / dt_s`).
+    pub fs: f64,
+}
+
+impl RunOutput {
+    /// `config` run on `track`, summarised and measured as it runs (no record is kept), stopped
+    /// with [`SimulationError::Interrupted`] as soon as `stop()` says so.
+    pub fn of_run(
+        config: &SimulationConfig,
+        track: &Track,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<Self, SimulationError> {
+        let run = config.validated()?;
+        let rows = MeasureRows::with_capacity(run.grid().steps);
+        let (summary, series) = run.simulate_streaming_until(run.build(track)?, rows, stop)?;
+        Ok(Self { summary, series, fs: 1.0 / config.dt_s })
+    }
+
+    /// The same from a recorded run.
+    pub fn of_record(result: &SimulationResult) -> Self {
+        Self {
+            summary: result.summary.clone(),
+            series: MeasureRows::of_record(result),
+            fs: 1.0 / result.config.dt_s,
         }
     }
 }
@@ -510,7 +593,7 @@ pub fn outcomes<M: Send>(
     configs: &[&SimulationConfig],
     threads: usize,
     stop: &(dyn Fn() -> bool + Sync),
-    measure: impl Fn(&SimulationResult) -> Result<M, SimulationError> + Sync,
+    measure: impl Fn(&RunOutput) -> Result<M, SimulationError> + Sync,
     done: impl Fn(usize) + Sync,
 ) -> Vec<Result<Timed<M>, SimulationError>> {
     outcomes_on(&SharedTracks::new(configs), configs, threads, stop, measure, done)
@@ -522,11 +605,11 @@ fn outcomes_on<M: Send>(
     configs: &[&SimulationConfig],
     threads: usize,
     stop: &(dyn Fn() -> bool + Sync),
-    measure: impl Fn(&SimulationResult) -> Result<M, SimulationError> + Sync,
+    measure: impl Fn(&RunOutput) -> Result<M, SimulationError> + Sync,
     done: impl Fn(usize) + Sync,
 ) -> Vec<Result<Timed<M>, SimulationError>> {
     tracks.run_all(configs, threads, stop, |i, track| {
-        let outcome = simulate_on_track_until(configs[i], track, stop).and_then(|r| measure(&r));
+        let outcome = RunOutput::of_run(configs[i], track, stop).and_then(|r| measure(&r));
         done(i);
         outcome
     })
@@ -837,7 +920,11 @@ mod tests {
                 r.seed = seed;
             }
             let result = simulate(&config).unwrap();
-            assert_eq!(row.measures, Measures::of(&result), "{suspension} {seed}");
+            assert_eq!(
+                row.measures,
+                Measures::of(&RunOutput::of_record(&result)),
+                "{suspension} {seed}"
+            );
             assert_eq!(row.measures.body_lateral_rms, result.summary.body_lateral_rms);
             let c = result.summary.floor_comfort.as_ref().unwrap();
             assert_eq!(row.measures.floor_n_y, [c[0].n_y, c[1].n_y]);
@@ -875,7 +962,7 @@ mod tests {
         let rows = outcomes_on(&tracks, &configs, 2, &|| false, |r| Ok(Measures::of(r)), |_| {});
         assert_eq!(tracks.built(), 4, "one track per speed and seed, built once");
         for (row, config) in rows.iter().zip(&configs) {
-            let alone = Measures::of(&simulate(config).unwrap());
+            let alone = Measures::of(&RunOutput::of_record(&simulate(config).unwrap()));
             assert_eq!(row.as_ref().unwrap().value, alone, "{config:?}");
         }
         let longer = SimulationConfig { duration_s: 7.0, ..short_base() };

@@ -17,7 +17,7 @@ use argmin::solver::neldermead::NelderMead;
 use mr_model::{FieldError, field};
 use serde::{Deserialize, Serialize};
 use vehicle::lqg::{LqgError, LqgWeights, design};
-use vehicle::simulation::{SimulationConfig, SimulationError, SimulationResult, Suspension};
+use vehicle::simulation::{SimulationConfig, SimulationError, Suspension};
 use vehicle::track::TrackConfig;
 
 use controller::{
@@ -28,7 +28,7 @@ use controller::{
 use crate::batch::Timed;
 use crate::comparison::mean_sd;
 use crate::names::NameError;
-use crate::sweep::{GainGrid, Measures, outcomes};
+use crate::sweep::{GainGrid, Measures, RunOutput, outcomes};
 
 /// A bounded parameter of the search.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -566,7 +566,7 @@ struct RunMeasures {
 }
 
 /// The run's measures; an error when it is too short for ride comfort.
-fn measure(result: &SimulationResult) -> Result<RunMeasures, SimulationError> {
+fn measure(result: &RunOutput) -> Result<RunMeasures, SimulationError> {
     let m = Measures::of(result);
     let mean = |x: [f64; 2]| 0.5 * (x[0] + x[1]);
     let floor = [

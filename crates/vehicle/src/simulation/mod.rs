@@ -32,7 +32,7 @@ pub use damper_rig::{
 pub use output::{CsvRows, McapRows, write_csv, write_mcap};
 pub use plant::{DamperForces, DamperMotion, IdealLaw, Plant};
 pub use quarter_car::{QuarterCarResult, QuarterCarSimulation, simulate_quarter_car};
-pub use record::{Column, Record, RowSink, WIDTH};
+pub use record::{Column, Record, RowSink, WIDTH, offset};
 pub use run::{
     SimulationResult, ValidRun, VehicleLoop, simulate, simulate_on_track, simulate_on_track_until,
     simulate_until, simulate_with_controller, track_for,

@@ -21,8 +21,9 @@ const DAMPER_SIGNALS: [(&str, &str); 5] = [
     ("desired_force", "N"),
 ];
 
-/// Column offsets inside a row.
-pub(crate) mod offset {
+/// Column offsets inside a row (the order of [`Record::columns`]), for a [`RowSink`] that
+/// reads a few columns of each row.
+pub mod offset {
     use super::DOFS;
     /// Time.
     pub const TIME: usize = 0;
