@@ -15,7 +15,34 @@ use vehicle::lateral::{
 };
 use vehicle::lqg::{DESIGN_DOFS, DesignModel, LqgDesign, LqgWeights, design, kalman, lyapunov};
 
+mod common;
+
 const DT: f64 = 1e-3;
+
+/// FNV-1a of every gain's f64 bits (little-endian), in the field order of `LqgGains`.
+fn gains_hash(g: &controller::LqgGains<f64>) -> u64 {
+    let mut bytes = g.dt.to_le_bytes().to_vec();
+    let mut push = |rows: &mut dyn Iterator<Item = &f64>| {
+        for v in rows {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+    };
+    push(&mut g.transition_increment.iter().flatten());
+    push(&mut g.input.iter().flatten());
+    push(&mut g.measurement.iter().flatten());
+    push(&mut g.feedthrough.iter().flatten());
+    push(&mut g.kalman_gain.iter().flatten());
+    push(&mut g.feedback.iter().flatten());
+    common::fnv1a(&bytes)
+}
+
+/// The default design's gains bit for bit as `design` gave them before the reduced-order
+/// designs (hash taken at commit 74b7bf8): the order-14 design through the truncation path is
+/// today's design.
+#[test]
+fn the_default_design_is_pinned_bit_for_bit() {
+    assert_eq!(gains_hash(&default_design().gains), 0x43bf_5c80_1773_ed0c);
+}
 
 fn default_design() -> LqgDesign {
     design(&LateralParams::default(), DT, &LqgWeights::default()).expect("the default design")

@@ -1,6 +1,7 @@
 //! The offline LQG design (`docs/physics.md` §13): the reduced-order design model from the
-//! 15-DOF plant, its zero-order-hold discretisation, the LQR and Kalman Riccati solutions, and the
-//! controller crate's [`LqgGains`].
+//! 15-DOF plant (optionally truncated further to a subset of its DOFs, §13.6), its
+//! zero-order-hold discretisation, the LQR and Kalman Riccati solutions, and the controller
+//! crate's [`LqgGains`].
 
 use controller::{LQG_INPUTS, LQG_MEASUREMENTS, LQG_STATES, LqgGains};
 use nalgebra::{DMatrix, DVector};
@@ -15,6 +16,77 @@ use crate::validate::ParamError;
 /// Degrees of freedom of the design model: the car body and the two trucks, in [`dof`] order
 /// (`y_c, φ_c, θ_c, y_t1, φ_t1, y_t2, φ_t2` are the first seven DOFs of the 15-DOF model).
 pub const DESIGN_DOFS: usize = LQG_STATES / 2;
+
+/// A subset of the design model's [`DESIGN_DOFS`] degrees of freedom (plain DOF truncation,
+/// `docs/physics.md` §13.6): a dropped DOF is held at zero, as the wheelsets are, so its rows
+/// and columns leave `A`, `B`, `G` and the outputs. The design on such a subset is embedded in
+/// the controller's [`LQG_STATES`]-state arrays with the dropped states decoupled (zero rows of
+/// `Φ − I`, `Γ`, `L`, zero columns of `C`, `K`): started at 0 they stay exactly 0, and the tick
+/// costs what the full-order one does (a firmware of the reduced order would shrink
+/// `LQG_STATES` instead).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DesignDofs {
+    kept: [bool; DESIGN_DOFS],
+}
+
+impl DesignDofs {
+    /// All seven DOFs: the default design (order [`LQG_STATES`]).
+    pub const ALL: Self = Self { kept: [true; DESIGN_DOFS] };
+
+    /// The DOFs named by their [`dof`] indices (each once, each < [`DESIGN_DOFS`]). The body
+    /// lateral and both truck laterals are required: the track reaches the design model only
+    /// through the truck laterals (`G`), and the LQR cost reads the body; without them the
+    /// filter would see no process noise and stop correcting. Errors name `lqg.design_dofs`.
+    pub fn new(dofs: &[usize]) -> Result<Self, LqgError> {
+        let invalid = |value: usize, requirement| LqgError::Invalid {
+            field: "lqg.design_dofs",
+            value: value as f64,
+            requirement,
+        };
+        let mut kept = [false; DESIGN_DOFS];
+        for &i in dofs {
+            if i >= DESIGN_DOFS {
+                return Err(invalid(i, "a body or truck DOF index (0 … 6)"));
+            }
+            if kept[i] {
+                return Err(invalid(i, "named once"));
+            }
+            kept[i] = true;
+        }
+        for required in [dof::BODY_LATERAL, dof::TRUCK_LATERAL[0], dof::TRUCK_LATERAL[1]] {
+            if !kept[required] {
+                return Err(invalid(
+                    required,
+                    "among the DOFs (the body lateral and both truck laterals are required)",
+                ));
+            }
+        }
+        Ok(Self { kept })
+    }
+
+    /// The kept DOFs' [`dof`] indices, ascending.
+    pub fn dofs(&self) -> Vec<usize> {
+        (0..DESIGN_DOFS).filter(|&i| self.kept[i]).collect()
+    }
+
+    /// The design's order (states): twice the number of kept DOFs.
+    pub fn order(&self) -> usize {
+        2 * self.dofs().len()
+    }
+
+    /// The indices of the kept states among the [`LQG_STATES`] full-order ones (positions, then
+    /// velocities): the reduced design's state `j` is the full-order state `states()[j]`.
+    pub fn states(&self) -> Vec<usize> {
+        let dofs = self.dofs();
+        dofs.iter().copied().chain(dofs.iter().map(|i| DESIGN_DOFS + i)).collect()
+    }
+}
+
+impl Default for DesignDofs {
+    fn default() -> Self {
+        Self::ALL
+    }
+}
 
 /// The design-model state of a 15-DOF state: the body and truck positions, then their
 /// velocities (the wheelsets are left out: `docs/physics.md` §13.1).
@@ -127,16 +199,17 @@ impl From<RiccatiError> for LqgError {
 }
 
 /// The continuous design model `ẋ = A x + B u + G w` with the outputs the design reads, all
-/// linear maps of `(x, u)` taken from the 15-DOF plant's own equations (wheelset states 0).
+/// linear maps of `(x, u)` taken from the 15-DOF plant's own equations (wheelset states 0). `n`
+/// states: [`LQG_STATES`], or twice the kept DOFs of a [`DesignModel::truncated`] one.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DesignModel {
-    /// `A`, 14 × 14, 1/s.
+    /// `A`, n × n, 1/s.
     pub a: DMatrix<f64>,
-    /// `B`, 14 × 2: per truck force (both dampers), state rate per N.
+    /// `B`, n × 2: per truck force (both dampers), state rate per N.
     pub b: DMatrix<f64>,
-    /// `G`, 14 × 4: per wheelset lateral displacement `y_wj`, state rate per m.
+    /// `G`, n × 4: per wheelset lateral displacement `y_wj`, state rate per m.
     pub disturbance: DMatrix<f64>,
-    /// Damper strokes `[Δ_l, Δ_t] = C_Δ x`, 2 × 14.
+    /// Damper strokes `[Δ_l, Δ_t] = C_Δ x`, 2 × n.
     pub stroke: DMatrix<f64>,
     /// Body accelerations at the secondary suspension `[a_l, a_t] = C_a x + D_a u`.
     pub body_acceleration: (DMatrix<f64>, DMatrix<f64>),
@@ -236,10 +309,32 @@ impl DesignModel {
         })
     }
 
+    /// The model with only the DOFs `dofs` (plain truncation, `docs/physics.md` §13.6): the
+    /// kept states' rows and columns of `A`, their rows of `B` and `G`, their columns of the
+    /// output maps (the dropped DOFs held at zero; the outputs' input and wheelset terms are
+    /// unchanged). [`DesignDofs::ALL`] gives the model itself.
+    pub fn truncated(&self, dofs: &DesignDofs) -> Self {
+        let states = dofs.states();
+        let rows = |m: &DMatrix<f64>| m.select_rows(states.iter());
+        let columns = |m: &DMatrix<f64>| m.select_columns(states.iter());
+        let (ca, da) = &self.body_acceleration;
+        let (cb, db, gb) = &self.truck_acceleration;
+        let (cf, df) = &self.floor_acceleration;
+        Self {
+            a: columns(&rows(&self.a)),
+            b: rows(&self.b),
+            disturbance: rows(&self.disturbance),
+            stroke: columns(&self.stroke),
+            body_acceleration: (columns(ca), da.clone()),
+            truck_acceleration: (columns(cb), db.clone(), gb.clone()),
+            floor_acceleration: (columns(cf), df.clone()),
+        }
+    }
+
     /// The zero-order-hold discretisation over `dt` (s): `Φ = e^{A Δt}`, `Γ = ∫₀^Δt e^{A s} ds B`
     /// and the same for `G` (the exponential of the block matrix `[[A, B, G], [0, 0, 0]] Δt`).
     pub fn discretise(&self, dt: f64) -> Discrete {
-        let (n, p, w) = (LQG_STATES, LQG_INPUTS, self.disturbance.ncols());
+        let (n, p, w) = (self.a.nrows(), LQG_INPUTS, self.disturbance.ncols());
         let mut block = DMatrix::zeros(n + p + w, n + p + w);
         block.view_mut((0, 0), (n, n)).copy_from(&self.a);
         block.view_mut((0, n), (n, p)).copy_from(&self.b);
@@ -267,11 +362,15 @@ pub struct Discrete {
     pub disturbance: DMatrix<f64>,
 }
 
-/// A finished design: the controller's gains and what they came from.
+/// A finished design: the controller's gains and what they came from (the model, its
+/// discretisation and the Riccati solutions in the design's own `n` states, [`DesignDofs`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LqgDesign {
-    /// The gains for the controller's [`controller::LawConfig::Lqg`].
+    /// The gains for the controller's [`controller::LawConfig::Lqg`] ([`LQG_STATES`] states; a
+    /// reduced design's dropped states decoupled, [`DesignDofs`]).
     pub gains: LqgGains<f64>,
+    /// The kept DOFs.
+    pub dofs: DesignDofs,
     /// The continuous design model.
     pub model: DesignModel,
     /// Its discretisation.
@@ -290,30 +389,57 @@ pub struct LqgDesign {
     pub noise_correlation: DMatrix<f64>,
 }
 
-fn rows<const R: usize, const C: usize>(m: &DMatrix<f64>) -> [[f64; C]; R] {
-    core::array::from_fn(|i| core::array::from_fn(|j| m[(i, j)]))
+/// The controller's array of `m`, its design-state rows (`state_rows`) and columns
+/// (`state_columns`) placed at the full-order states `states` and the others zero.
+fn embed<const R: usize, const C: usize>(
+    m: &DMatrix<f64>,
+    states: &[usize],
+    state_rows: bool,
+    state_columns: bool,
+) -> [[f64; C]; R] {
+    let mut out = [[0.0; C]; R];
+    for i in 0..m.nrows() {
+        for j in 0..m.ncols() {
+            let row = if state_rows { states[i] } else { i };
+            let column = if state_columns { states[j] } else { j };
+            out[row][column] = m[(i, j)];
+        }
+    }
+    out
 }
 
 /// The LQG design for the vehicle `params`, the controller tick `dt` (s) and `weights`
-/// (`docs/physics.md` §13.2).
+/// (`docs/physics.md` §13.2), on all seven design DOFs.
 pub fn design(
     params: &LateralParams,
     dt: f64,
     weights: &LqgWeights,
 ) -> Result<LqgDesign, LqgError> {
+    design_on(params, dt, weights, &DesignDofs::ALL)
+}
+
+/// [`design`] on the design model truncated to `dofs` (`docs/physics.md` §13.6), embedded in
+/// the controller's arrays with the dropped states decoupled.
+pub fn design_on(
+    params: &LateralParams,
+    dt: f64,
+    weights: &LqgWeights,
+    dofs: &DesignDofs,
+) -> Result<LqgDesign, LqgError> {
     weights.validate()?;
     if !(dt.is_finite() && dt > 0.0) {
         return Err(LqgError::Invalid { field: "dt", value: dt, requirement: "finite and > 0 s" });
     }
-    let model = DesignModel::new(params)?;
+    let model = DesignModel::new(params)?.truncated(dofs);
+    let order = model.a.nrows();
     let discrete = model.discretise(dt);
     let (phi, gamma) = (&discrete.transition, &discrete.input);
 
     // LQR: z = [floor accelerations; strokes] = C_z x + D_z u, cost zᵀ W_z z + uᵀ W_u u.
     let (cf, df) = &model.floor_acceleration;
-    let mut cz = DMatrix::zeros(4, LQG_STATES);
-    cz.view_mut((0, 0), (2, LQG_STATES)).copy_from(cf);
-    cz.view_mut((2, 0), (2, LQG_STATES)).copy_from(&model.stroke);
+    let mut cz = DMatrix::zeros(4, order);
+    cz.view_mut((0, 0), (2, order)).copy_from(cf);
+    cz.view_mut((2, 0), (2, order)).copy_from(&model.stroke);
     let mut dz = DMatrix::zeros(4, LQG_INPUTS);
     dz.view_mut((0, 0), (2, LQG_INPUTS)).copy_from(df);
     let wz = DMatrix::from_diagonal(&DVector::from_vec(vec![
@@ -336,13 +462,13 @@ pub fn design(
     let gw = &discrete.disturbance;
     let (ca, da) = &model.body_acceleration;
     let (cb, db, gb) = &model.truck_acceleration;
-    let mut c = DMatrix::zeros(LQG_MEASUREMENTS, LQG_STATES);
+    let mut c = DMatrix::zeros(LQG_MEASUREMENTS, order);
     let mut d = DMatrix::zeros(LQG_MEASUREMENTS, LQG_INPUTS);
     let mut e = DMatrix::zeros(LQG_MEASUREMENTS, gw.ncols());
-    c.view_mut((0, 0), (2, LQG_STATES)).copy_from(&model.stroke);
+    c.view_mut((0, 0), (2, order)).copy_from(&model.stroke);
     for (row, (cs, ds, gs)) in [(2, (ca, da, None)), (4, (cb, db, Some(gb)))] {
         let delayed = cs * &phi_inverse;
-        c.view_mut((row, 0), (2, LQG_STATES)).copy_from(&delayed);
+        c.view_mut((row, 0), (2, order)).copy_from(&delayed);
         d.view_mut((row, 0), (2, LQG_INPUTS)).copy_from(&(ds - &delayed * gamma));
         let direct = gs.cloned().unwrap_or_else(|| DMatrix::zeros(2, gw.ncols()));
         e.view_mut((row, 0), (2, gw.ncols())).copy_from(&(direct - &delayed * gw));
@@ -363,18 +489,20 @@ pub fn design(
     let (filter_riccati, l) =
         kalman(phi, &c, &process_noise, &measurement_noise, &noise_correlation)?;
 
-    let increment = phi - DMatrix::<f64>::identity(LQG_STATES, LQG_STATES);
+    let increment = phi - DMatrix::<f64>::identity(order, order);
+    let states = dofs.states();
     let gains = LqgGains {
         dt,
-        transition_increment: rows(&increment),
-        input: rows(gamma),
-        measurement: rows(&c),
-        feedthrough: rows(&d),
-        kalman_gain: rows(&l),
-        feedback: rows(&k),
+        transition_increment: embed(&increment, &states, true, true),
+        input: embed(gamma, &states, true, false),
+        measurement: embed(&c, &states, false, true),
+        feedthrough: embed(&d, &states, false, false),
+        kalman_gain: embed(&l, &states, true, false),
+        feedback: embed(&k, &states, false, true),
     };
     Ok(LqgDesign {
         gains,
+        dofs: *dofs,
         model,
         discrete,
         control_riccati,

@@ -7,6 +7,7 @@ mod design;
 mod riccati;
 
 pub use design::{
-    DESIGN_DOFS, DesignModel, Discrete, LqgDesign, LqgError, LqgWeights, design, design_state,
+    DESIGN_DOFS, DesignDofs, DesignModel, Discrete, LqgDesign, LqgError, LqgWeights, design,
+    design_on, design_state,
 };
 pub use riccati::{RiccatiError, dare, kalman, lyapunov};

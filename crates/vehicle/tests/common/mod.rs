@@ -9,6 +9,7 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
 
 /// The CSV without its `rail_*` columns (comma-separated fields, `\n`-terminated lines, the header
 /// first): the bytes the pins were taken of.
+#[allow(dead_code)] // each test binary that includes `common` uses a part of it
 pub fn without_rail_columns(csv: &[u8]) -> Vec<u8> {
     let text = std::str::from_utf8(csv).expect("utf-8 csv");
     let header = text.lines().next().expect("header");
