@@ -13,7 +13,10 @@ use rand_chacha::ChaCha8Rng;
 use vehicle::lateral::{
     LateralParams, LateralState, LateralVehicle, SecondaryLateralDampers, StageRails, dof,
 };
-use vehicle::lqg::{DESIGN_DOFS, DesignModel, LqgDesign, LqgWeights, design, kalman, lyapunov};
+use vehicle::lqg::{
+    DESIGN_DOFS, DesignDofs, DesignModel, LqgDesign, LqgError, LqgWeights, design, design_on,
+    kalman, lyapunov,
+};
 
 mod common;
 
@@ -37,11 +40,89 @@ fn gains_hash(g: &controller::LqgGains<f64>) -> u64 {
 }
 
 /// The default design's gains bit for bit as `design` gave them before the reduced-order
-/// designs (hash taken at commit 74b7bf8): the order-14 design through the truncation path is
-/// today's design.
+/// designs (hash taken at commit 74b7bf8): the order-14 design through the truncation path
+/// (`design`, and `design_on` with the seven DOFs named) is today's design.
 #[test]
 fn the_default_design_is_pinned_bit_for_bit() {
-    assert_eq!(gains_hash(&default_design().gains), 0x43bf_5c80_1773_ed0c);
+    const BEFORE: u64 = 0x43bf_5c80_1773_ed0c;
+    assert_eq!(gains_hash(&default_design().gains), BEFORE);
+    let seven = DesignDofs::new(&[6, 5, 4, 3, 2, 1, 0]).unwrap();
+    assert_eq!(seven, DesignDofs::ALL);
+    let named = design_on(&LateralParams::default(), DT, &LqgWeights::default(), &seven).unwrap();
+    assert_eq!(gains_hash(&named.gains), BEFORE);
+}
+
+/// The design without the truck yaws (order 10): the full-order states it drops, by index.
+const TRUCK_YAW_STATES: [usize; 4] = [4, 6, 11, 13];
+/// … and the ones it keeps, in the reduced design's order (positions, then velocities).
+const WITHOUT_TRUCK_YAWS: [usize; 10] = [0, 1, 2, 3, 5, 7, 8, 9, 10, 12];
+
+fn without_truck_yaws() -> LqgDesign {
+    let dofs = DesignDofs::new(&[0, 1, 2, 3, 5]).unwrap();
+    assert_eq!(dofs.order(), 10);
+    design_on(&LateralParams::default(), DT, &LqgWeights::default(), &dofs).unwrap()
+}
+
+/// A DOF set out of range, named twice or without a DOF the track or the cost needs is refused
+/// with the field and the value.
+#[test]
+fn a_bad_dof_set_is_refused_naming_the_field() {
+    for (dofs, value, requirement) in [
+        (vec![0, 1, 3, 5, 7], 7.0, "0 … 6"),
+        (vec![0, 3, 3, 5], 3.0, "once"),
+        (vec![0, 1, 2], 3.0, "truck laterals"),
+        (vec![1, 3, 5], 0.0, "body lateral"),
+    ] {
+        match DesignDofs::new(&dofs) {
+            Err(e @ LqgError::Invalid { field: "lqg.design_dofs", .. }) => {
+                let LqgError::Invalid { value: v, .. } = e else { unreachable!() };
+                assert_eq!(v, value, "{dofs:?}");
+                let message = e.to_string();
+                assert!(message.contains("lqg.design_dofs"), "{message}");
+                assert!(message.contains(requirement), "{message}");
+            }
+            other => panic!("{dofs:?}: {other:?}"),
+        }
+    }
+}
+
+/// The order-10 design in the controller's 14-state tick: fed measurements and forces that
+/// excite every state, the estimate's truck-yaw states stay exactly 0 (their rows of `Φ − I`,
+/// `Γ`, `L` are 0, and no other row reads them) while the kept states move, and the LQR
+/// demand does not read them (zero columns of `K`).
+#[test]
+fn a_reduced_design_s_dropped_states_stay_exactly_zero_in_the_tick() {
+    let gains = without_truck_yaws().gains;
+    let mut estimator = LqgEstimator::<f64>::default();
+    let mut moved = [0.0f64; LQG_STATES];
+    for k in 0..5_000 {
+        let t = k as f64 * DT;
+        let y = [
+            0.004 * (6.0 * t).sin(),
+            0.003 * (5.0 * t + 1.0).sin(),
+            0.3 * (6.0 * t).cos() + 0.1 * (50.0 * t).sin(),
+            0.2 * (5.0 * t).cos(),
+            2.0 * (7.0 * t).cos() + 1.5 * (70.0 * t).sin(),
+            -1.5 * (9.0 * t).sin(),
+        ];
+        estimator.update(&gains, &y.map(Some));
+        estimator.hold([800.0 * (6.0 * t).cos(), -600.0 * (5.0 * t).sin()]);
+        for (m, x) in moved.iter_mut().zip(estimator.estimate()) {
+            *m = m.max(x.abs());
+        }
+        for i in TRUCK_YAW_STATES {
+            assert_eq!(estimator.estimate()[i], 0.0, "state {i} at tick {k}");
+        }
+    }
+    for i in WITHOUT_TRUCK_YAWS {
+        assert!(moved[i] > 0.0, "kept state {i} never moved");
+    }
+    let mut x = [1.0; LQG_STATES];
+    let demand = gains.demand(&x);
+    for i in TRUCK_YAW_STATES {
+        x[i] = 1e3;
+    }
+    assert_eq!(gains.demand(&x), demand);
 }
 
 fn default_design() -> LqgDesign {
@@ -132,6 +213,21 @@ fn norm(x: &[f64]) -> f64 {
 #[test]
 fn kalman_estimate_converges_on_the_noise_free_linear_plant() {
     let d = default_design();
+    let (worst_late, initial_error) = late_filter_error(&d.gains, &d.model);
+    assert!(worst_late < 1e-6 * initial_error, "error {worst_late:e} of {initial_error:e}");
+
+    let c = DMatrix::from_fn(LQG_MEASUREMENTS, LQG_STATES, |i, j| d.gains.measurement[i][j]);
+    let l = DMatrix::from_fn(LQG_STATES, LQG_MEASUREMENTS, |i, j| d.gains.kalman_gain[i][j]);
+    let error_dynamics =
+        (DMatrix::identity(LQG_STATES, LQG_STATES) - l * c) * &d.discrete.transition;
+    let radius = error_dynamics.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max);
+    assert!(radius < 1.0, "filter spectral radius {radius}");
+}
+
+/// The worst error of the controller's filter with `gains`, started at rest, over the last
+/// second of 40 s on the noise-free linear plant `model` (RK4, from a displaced state, a known
+/// force history, the accelerometers a tick late), and the initial error.
+fn late_filter_error(gains: &controller::LqgGains<f64>, model: &DesignModel) -> (f64, f64) {
     let mut x: State = [0.0; LQG_STATES];
     x[0] = 0.01; // body lateral, m
     x[1] = 2e-3; // body yaw, rad
@@ -140,14 +236,14 @@ fn kalman_estimate_converges_on_the_noise_free_linear_plant() {
     x[7] = 0.02; // body lateral velocity, m/s
     x[10] = -0.05; // leading truck lateral velocity, m/s
     let initial_error = norm(&x);
-    let plant = Plant::new(&d.model);
+    let plant = Plant::new(model);
     let mut estimator = LqgEstimator::<f64>::default();
     let mut previous = (x, [0.0; 2], [0.0; 4]);
     let mut worst_late = 0.0f64;
     for k in 0..40_000 {
         let t = k as f64 * DT;
-        let y = measure(&d.model, &x, &previous);
-        estimator.update(&d.gains, &y.map(Some));
+        let y = measure(model, &x, &previous);
+        estimator.update(gains, &y.map(Some));
         let error: Vec<f64> = (0..LQG_STATES).map(|i| estimator.estimate()[i] - x[i]).collect();
         if t >= 39.0 {
             worst_late = worst_late.max(norm(&error));
@@ -157,14 +253,52 @@ fn kalman_estimate_converges_on_the_noise_free_linear_plant() {
         previous = (x, u, [0.0; 4]);
         plant.tick(&mut x, &u, &[0.0; 4], 4);
     }
-    assert!(worst_late < 1e-6 * initial_error, "error {worst_late:e} of {initial_error:e}");
+    (worst_late, initial_error)
+}
 
-    let c = DMatrix::from_fn(LQG_MEASUREMENTS, LQG_STATES, |i, j| d.gains.measurement[i][j]);
-    let l = DMatrix::from_fn(LQG_STATES, LQG_MEASUREMENTS, |i, j| d.gains.kalman_gain[i][j]);
-    let error_dynamics =
-        (DMatrix::identity(LQG_STATES, LQG_STATES) - l * c) * &d.discrete.transition;
-    let radius = error_dynamics.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max);
-    assert!(radius < 1.0, "filter spectral radius {radius}");
+/// The order-10 design's filter (in the 14-state tick) on its own noise-free reduced plant —
+/// the design model with the truck yaws held at zero, i.e. the full model's rows and columns of
+/// the kept states (taken here by index, placed in a 14-state plant whose truck-yaw states stay
+/// 0) — converges as the full-order one does: error down by 10⁶ in 40 s. (On the 15-DOF it is
+/// not exact: the truck yaws are unmodelled there, `docs/physics.md` §13.6.)
+#[test]
+fn the_reduced_filter_converges_on_its_noise_free_reduced_plant() {
+    let full = DesignModel::new(&LateralParams::default()).unwrap();
+    let reduced = without_truck_yaws();
+    let keep = |m: &DMatrix<f64>, rows: bool, columns: bool| {
+        DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| {
+            let dropped = |k| TRUCK_YAW_STATES.contains(&k);
+            if (rows && dropped(i)) || (columns && dropped(j)) { 0.0 } else { m[(i, j)] }
+        })
+    };
+    let plant = DesignModel {
+        a: keep(&full.a, true, true),
+        b: keep(&full.b, true, false),
+        disturbance: keep(&full.disturbance, true, false),
+        stroke: keep(&full.stroke, false, true),
+        body_acceleration: (keep(&full.body_acceleration.0, false, true), full.body_acceleration.1),
+        truck_acceleration: (
+            keep(&full.truck_acceleration.0, false, true),
+            full.truck_acceleration.1,
+            full.truck_acceleration.2,
+        ),
+        floor_acceleration: (
+            keep(&full.floor_acceleration.0, false, true),
+            full.floor_acceleration.1,
+        ),
+    };
+    assert_eq!(
+        reduced.model.a,
+        full.a.select_rows(WITHOUT_TRUCK_YAWS.iter()).select_columns(WITHOUT_TRUCK_YAWS.iter()),
+        "the reduced design's model is the full one's kept block"
+    );
+    let (worst_late, initial_error) = late_filter_error(&reduced.gains, &plant);
+    assert!(worst_late < 1e-6 * initial_error, "error {worst_late:e} of {initial_error:e}");
+    // The order-14 filter is not exact on this plant (its model moves the truck yaws): what
+    // converges here is a filter of the reduced model (measured: 5e-13 against 6.6e-3 m).
+    let (full_error, _) = late_filter_error(&default_design().gains, &plant);
+    println!("late error on the reduced plant: {worst_late:e} (order 10), {full_error:e} (14)");
+    assert!(full_error > 1e-2 * initial_error, "{full_error:e} of {initial_error:e}");
 }
 
 /// The bogie accelerometer's rows of the design (`C_b x + D_b u + G_b y_w`) against what the
