@@ -4,7 +4,7 @@
 //! `mrtrain compare` (15-DOF CRH3, 300 km/h, 30 s, German low-interference track, seeds 1–5,
 //! default weights) through the MR dampers, and its LQR on the true state through the ideal
 //! semi-active and active actuators. Prints, per order and actuation, the ratios to passive of
-//! `N_y` (mean of the two floor points), the car-body lateral and the truck lateral RMS
+//! `N_y` (mean of the two floor points), the car-body lateral and yaw and the truck lateral RMS
 //! acceleration (mean of both trucks), mean ± sample sd over the seeds, and the MR runs' clipped
 //! fraction and peak force; then the multiply–adds per estimator tick at each order.
 //!
@@ -44,11 +44,11 @@ fn multiply_adds(n: usize) -> usize {
     n * n + n * p + m * n + m * p + n * m + p * n
 }
 
-/// One run's `[N_y, body lateral, truck lateral]`, clipped fraction and peak force.
-fn measures(m: &Measures) -> ([f64; 3], f64, f64) {
+/// One run's `[N_y, body lateral, body yaw, truck lateral]`, clipped fraction and peak force.
+fn measures(m: &Measures) -> ([f64; 4], f64, f64) {
     let mean = |x: [f64; 2]| 0.5 * (x[0] + x[1]);
     (
-        [mean(m.floor_n_y), m.body_lateral_rms, mean(m.truck_lateral_rms)],
+        [mean(m.floor_n_y), m.body_lateral_rms, m.body_yaw_rms, mean(m.truck_lateral_rms)],
         m.clipped_fraction,
         m.peak_force_n,
     )
@@ -121,25 +121,35 @@ fn main() -> ExitCode {
     }
     let reference = &rows[..SEEDS.len()];
     println!(
-        "| design DOFs | order | actuation | N_y | body lateral RMS | truck lateral RMS | clipped ticks | peak force |"
+        "| design DOFs | order | actuation | N_y | body lateral RMS | body yaw RMS | \
+         truck lateral RMS | clipped ticks | peak force |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
-    for ((label, order, _), runs) in suspensions.iter().zip(rows.chunks(SEEDS.len())).skip(1) {
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for ((label, order, suspension), runs) in
+        suspensions.iter().zip(rows.chunks(SEEDS.len())).skip(1)
+    {
         let ratio = |k: usize| {
             let ratios: Vec<f64> =
                 runs.iter().zip(reference).map(|(r, p)| r.0[k] / p.0[k]).collect();
             let (mean, sd) = mean_sd(&ratios);
             format!("{mean:.4} ± {sd:.4}")
         };
-        let clipped = runs.iter().map(|r| r.1).sum::<f64>() / runs.len() as f64;
+        // The controller's clipping: MR runs only (the ideal actuators have no controller).
+        let clipped = match suspension {
+            Suspension::Mr { .. } => {
+                let mean = runs.iter().map(|r| r.1).sum::<f64>() / runs.len() as f64;
+                format!("{:.1} %", 100.0 * mean)
+            }
+            _ => "–".into(),
+        };
         let peak = runs.iter().map(|r| r.2).fold(0.0, f64::max);
         let (name, actuation) = label.split_once(": ").unwrap_or((label, ""));
         println!(
-            "| {name} | {order} | {actuation} | {} | {} | {} | {:.1} % | {:.2} kN |",
+            "| {name} | {order} | {actuation} | {} | {} | {} | {} | {clipped} | {:.2} kN |",
             ratio(0),
             ratio(1),
             ratio(2),
-            100.0 * clipped,
+            ratio(3),
             peak / 1e3
         );
     }
