@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The Python package's test: `pip install ".[test,validate]"` from the repo root into a fresh venv (which
-# builds the wheel with maturin, release profile, into the shared target dir), then its pytest
+# builds the wheel with maturin, the `wheel` profile (release without debug info), into the shared target dir), then its pytest
 # suite with warnings as errors. Also builds the `mrtrain` CLI that the suite compares against.
 # Needs python3 (>= 3.9) with the venv module, cargo, and PyPI for maturin/numpy/pytest/mcap/dask.
 set -euo pipefail
@@ -24,7 +24,7 @@ python3 -m venv "$venv"
 py="$venv/bin/python"
 "$py" -m pip install --quiet --disable-pip-version-check --upgrade pip
 
-echo "--> pip install \".[test,validate]\" (maturin builds the abi3 wheel, release; matplotlib for mrtrain.validate; dask, pandas, tqdm for the sweeps)"
+echo "--> pip install \".[test,validate]\" (maturin builds the abi3 wheel, profile wheel; matplotlib for mrtrain.validate; dask, pandas, tqdm for the sweeps)"
 "$py" -m pip install --disable-pip-version-check --progress-bar off ".[test,validate]"
 
 echo "--> pytest"
