@@ -3,14 +3,16 @@
 Dask per-task overhead.
 
     python python/benchmarks/bench_sweep.py [--runs 32] [--duration 30] [--workers 2]
-        [--batch-sizes 16,32] [--repeat 3] [--json]
+        [--batch-sizes 16,32] [--repeat 3] [--worker-profile on|off] [--json]
 
 Each configuration is timed ``--repeat`` times (the median and the spread are printed: the
 machine may be shared). The cluster is started once before the timings (its start-up time is
 printed apart). Every Dask table is checked to equal the local one bit for bit (all columns but
 ``wall_time_s``). The per-task overhead is measured on a sweep of near-empty runs (10 ms
 simulated, one run per task): ``(Dask wall − local wall) · workers / tasks``.
-Needs the ``dask`` extra.
+``--worker-profile off`` starts the workers with Dask's statistical profiler off
+(``distributed.worker.profile.enabled``; it samples every thread's stack every 10 ms, CPU the
+Rust runs do not get on a machine whose cores the workers fill). Needs the ``dask`` extra.
 """
 
 from __future__ import annotations
@@ -60,19 +62,30 @@ def main() -> None:
     parser.add_argument("--batch-sizes", default="16,32")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--overhead-tasks", type=int, default=64)
+    parser.add_argument(
+        "--worker-profile", choices=["on", "off"], default="on",
+        help="Dask's statistical profiler in the workers (default on, as Dask starts them)",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args()
+    import dask
     import distributed
 
     sweep = description(args.runs, args.duration)
     runs = len(mrtrain._native.sweep_runs(sweep))
-    report: Dict[str, Any] = {"runs": runs, "duration_s": args.duration, "workers": args.workers}
+    report: Dict[str, Any] = {
+        "runs": runs,
+        "duration_s": args.duration,
+        "workers": args.workers,
+        "worker_profile": args.worker_profile,
+    }
     walls, local = timed(
         args.repeat, lambda: mrtrain.sweep(sweep, threads=args.workers, progress=False)
     )
     report["local"] = summary(walls, runs)
     started = time.perf_counter()
-    with distributed.LocalCluster(
+    profile = {"distributed.worker.profile.enabled": args.worker_profile == "on"}
+    with dask.config.set(profile), distributed.LocalCluster(
         n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None
     ) as cluster, distributed.Client(cluster) as client:
         client.run(lambda: __import__("mrtrain"))  # import in every worker before timing
@@ -111,7 +124,10 @@ def main() -> None:
     if args.json:
         print(json.dumps(report, indent=2))
         return
-    print(f"{runs} runs of {args.duration:g} s, {args.workers} workers, {args.repeat} repeats")
+    print(
+        f"{runs} runs of {args.duration:g} s, {args.workers} workers, {args.repeat} repeats,"
+        f" worker profiler {args.worker_profile}"
+    )
     for key, entry in report.items():
         if isinstance(entry, dict) and "runs_per_s_median" in entry:
             extra = ""
