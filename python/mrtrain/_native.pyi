@@ -77,6 +77,7 @@ __all__ = [
     "rig_grid",
     "sweep_runs",
     "run_sweep",
+    "sweep_batches",
     "tune",
     "track",
     "suspension_presets",
@@ -649,6 +650,7 @@ def run_sweep(
     threads: Optional[int] = None,
     progress: Optional[Callable[[], object]] = None,
 ) -> List[Dict[str, Any]]: ...
+def sweep_batches(runs: Sequence[str], batch_size: int) -> List[List[int]]: ...
 def tune(
     law: str,
     *,

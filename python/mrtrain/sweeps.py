@@ -91,12 +91,12 @@ def dask_rows(
             f"got {type(client).__name__}"
         )
     try:
-        # Runs dealt round-robin into the batches (batch k: runs k, k + n, k + 2n, …), not cut
-        # into consecutive slices: a grid lists its runs axis by axis (e.g. every passive run,
-        # then every MR run, at twice the cost), so consecutive slices would give one worker
-        # the expensive half and leave the other idle for the second half of the sweep.
-        count = -(-len(runs) // batch_size)
-        members = [list(range(k, len(runs), count)) for k in range(count)]
+        # The batches keep the runs of one track (the suspensions or currents of a speed and
+        # seed) together, so each track is generated once, in one worker; the runs of a track
+        # mix the cheap and costly runs, so the batches cost about the same (Rust:
+        # study::sweep::batches). Not consecutive slices of the run list: a grid lists its runs
+        # axis by axis, and slices would give one worker the expensive half.
+        members = _native.sweep_batches(runs, batch_size)
         batches = [[runs[i] for i in batch] for batch in members]
         futures = client.map(run_batch, batches, threads=threads, pure=False)
         index = {future.key: k for k, future in enumerate(futures)}

@@ -87,6 +87,23 @@ def test_run_descriptions_are_self_contained_json() -> None:
     assert strip(pieces) == strip([whole[2], whole[0], whole[1]])
 
 
+def test_dask_batches_keep_the_runs_of_a_track_together() -> None:
+    # SMALL: 2 speeds x 2 suspensions x 2 seeds, one track per (speed, seed) shared by the two
+    # suspensions; the batches of the Dask backend hold whole tracks, every run once
+    runs = _native.sweep_runs(SMALL)
+    track = [
+        (json.loads(r)["config"]["speed_m_s"], json.loads(r)["config"]["track"]["seed"]) for r in runs
+    ]
+    batches = _native.sweep_batches(runs, 2)
+    assert len(batches) == 4
+    assert sorted(i for batch in batches for i in batch) == list(range(8))
+    for batch in batches:
+        assert len({track[i] for i in batch}) == 1, (batches, track)
+    assert [sorted(b) for b in _native.sweep_batches(runs, 8)] == [list(range(8))]
+    with pytest.raises(ValueError, match="batch_size"):
+        _native.sweep_batches(runs, 0)
+
+
 def test_gain_and_current_axes_have_their_columns() -> None:
     table = mrtrain.sweep(
         {

@@ -87,6 +87,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(stability::rig_grid, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_runs, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_batches, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::tune, m)?)?;
     m.add("SATURATION_NONE", damper::SATURATION_NONE)?;
     m.add("SATURATION_AT_ZERO_CURRENT", damper::SATURATION_AT_ZERO_CURRENT)?;

@@ -4,12 +4,13 @@
 //! [`study::sweep::SweepRun`]) by `sweep_runs`; `run_sweep` runs a batch of them with the GIL
 //! released and returns one flat row (a dict) per run. The Python package's local backend calls
 //! both in one process; its Dask backend ships batches of the descriptions to workers, which
-//! call `run_sweep` there — the same Rust code on the same descriptions, hence the same rows.
+//! call `run_sweep` there — the same Rust code on the same descriptions, hence the same rows;
+//! `sweep_batches` deals the descriptions into those batches.
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use study::sweep::{Cell, Sweep, SweepRun, execute, table};
+use study::sweep::{Cell, Sweep, SweepRun, batches, execute, table};
 use study::tune::{
     Actuation, Objective, SearchOptions, TradeOff, TuneProgress, TuneStudy, TunedLaw,
 };
@@ -49,6 +50,31 @@ pub fn sweep_runs(description: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String
     runs.iter().map(|run| serde_json::to_string(run).map_err(value_error)).collect()
 }
 
+/// The run descriptions of `sweep_runs`, parsed (an error names the first one that is not).
+fn parse_runs(runs: &[String]) -> PyResult<Vec<SweepRun>> {
+    runs.iter()
+        .enumerate()
+        .map(|(i, text)| {
+            serde_json::from_str(text).map_err(|e| {
+                PyValueError::new_err(format!("`runs[{i}]` is not a sweep run description: {e}"))
+            })
+        })
+        .collect()
+}
+
+/// `sweep_runs` descriptions dealt into batches of about `batch_size` runs for a distributed
+/// backend: lists of indices into `runs`, every run in one batch, the runs that share a track
+/// (the suspensions or currents of one speed and seed) in the same batch, so that each worker
+/// batch generates a track once.
+#[pyfunction]
+#[pyo3(signature = (runs, batch_size))]
+pub fn sweep_batches(runs: Vec<String>, batch_size: usize) -> PyResult<Vec<Vec<usize>>> {
+    if batch_size == 0 {
+        return Err(PyValueError::new_err("`batch_size` = 0 must be >= 1"));
+    }
+    Ok(batches(&parse_runs(&runs)?, batch_size))
+}
+
 /// Runs a batch of `sweep_runs` descriptions on `threads` threads (default: every core) with
 /// the GIL released, calling `progress()` (with the GIL) as each run finishes; Ctrl-C stops the
 /// runs and raises `KeyboardInterrupt`. Returns one dict per run in the order given: the
@@ -63,15 +89,7 @@ pub fn run_sweep<'py>(
     threads: Option<&Bound<'py, PyAny>>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let runs: Vec<SweepRun> = runs
-        .iter()
-        .enumerate()
-        .map(|(i, text)| {
-            serde_json::from_str(text).map_err(|e| {
-                PyValueError::new_err(format!("`runs[{i}]` is not a sweep run description: {e}"))
-            })
-        })
-        .collect::<PyResult<_>>()?;
+    let runs = parse_runs(&runs)?;
     let threads = thread_count(threads, runs.len())?;
     let callback = Callback::new(progress.as_ref());
     let (rows, stopped) =

@@ -66,11 +66,8 @@ impl SharedTracks {
         Self { track_of, tracks, built: AtomicUsize::new(0) }
     }
 
-    /// The order to start the runs in on `threads` threads: the runs grouped by track (in the
-    /// order of first use; a run without a track alone), and the groups taken `threads` at a
-    /// time, their runs dealt in turn — so the threads start on different tracks and build them
-    /// side by side instead of waiting for one, and about `threads` tracks are alive at once.
-    pub(crate) fn start_order(&self, threads: usize) -> Vec<usize> {
+    /// The runs grouped by track, in the order of first use (a run without a track alone).
+    fn groups(&self) -> Vec<Vec<usize>> {
         let mut groups: Vec<Vec<usize>> = Vec::new();
         let mut group_of_track: Vec<Option<usize>> = vec![None; self.tracks.len()];
         for (i, track) in self.track_of.iter().enumerate() {
@@ -83,6 +80,15 @@ impl SharedTracks {
                 None => groups.push(vec![i]),
             }
         }
+        groups
+    }
+
+    /// The order to start the runs in on `threads` threads: the runs grouped by track, and the
+    /// groups taken `threads` at a time, their runs dealt in turn — so the threads start on
+    /// different tracks and build them side by side instead of waiting for one, and about
+    /// `threads` tracks are alive at once.
+    pub(crate) fn start_order(&self, threads: usize) -> Vec<usize> {
+        let groups = self.groups();
         let mut order = Vec::with_capacity(self.track_of.len());
         for chunk in groups.chunks(threads.max(1)) {
             let longest = chunk.iter().map(Vec::len).max().unwrap_or(0);
@@ -91,6 +97,26 @@ impl SharedTracks {
             }
         }
         order
+    }
+
+    /// The runs dealt into `⌈n / batch_size⌉` batches (run indices) for a distributed backend,
+    /// the runs of one track kept in one batch, so that each track is built once and not once
+    /// in every batch its runs would otherwise fall into: each group (cut into pieces of
+    /// `batch_size` runs when it is larger) goes to the batch with the fewest runs so far, so
+    /// the batches differ in size by at most one piece. A group holds the suspensions or
+    /// currents of one speed and seed, so every batch gets its share of the costlier runs.
+    pub(crate) fn batches(&self, batch_size: usize) -> Vec<Vec<usize>> {
+        let size = batch_size.max(1);
+        let count = self.track_of.len().div_ceil(size);
+        let mut batches: Vec<Vec<usize>> = vec![Vec::new(); count];
+        for group in self.groups() {
+            for piece in group.chunks(size) {
+                if let Some(emptiest) = batches.iter_mut().min_by_key(|batch| batch.len()) {
+                    emptiest.extend_from_slice(piece);
+                }
+            }
+        }
+        batches
     }
 
     /// How many distinct tracks the runs need.

@@ -615,6 +615,14 @@ fn outcomes_on<M: Send>(
     })
 }
 
+/// The runs of a sweep dealt into batches of about `batch_size` runs (indices into `runs`) for a
+/// distributed backend, the runs that share a track kept in one batch (each batch builds the
+/// tracks of its runs, so a track split over batches would be generated once per batch).
+pub fn batches(runs: &[SweepRun], batch_size: usize) -> Vec<Vec<usize>> {
+    let configs: Vec<&SimulationConfig> = runs.iter().map(|r| &r.config).collect();
+    SharedTracks::new(&configs).batches(batch_size)
+}
+
 /// One row of the table: the run's columns, its measures and its wall time.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row<M = Measures> {
@@ -937,6 +945,46 @@ mod tests {
         })
         .unwrap();
         assert_eq!(counted.into_inner(), 1);
+    }
+
+    /// Batches for a distributed backend keep the runs of a track together: 3 suspensions × 5
+    /// seeds (one track per seed, its runs 5 apart in grid order) in batches of 4 are 4 batches
+    /// holding whole seeds, every run once, sizes within one group (3 runs) of each other; a
+    /// batch size below a group's cuts the group, and a batch as large as the sweep is one.
+    /// Dealing runs in turn into 4 batches would have split every seed over three of them.
+    #[test]
+    fn batches_keep_the_runs_of_a_track_together() {
+        let sweep = Sweep {
+            base: Some(short_base()),
+            grid: Some(Grid {
+                suspensions: vec!["passive".into(), "clipped-nsv".into(), "skyhook".into()],
+                seeds: vec![1, 2, 3, 4, 5],
+                ..Grid::default()
+            }),
+            runs: vec![],
+        };
+        let runs = sweep.runs().unwrap();
+        let seed = |i: usize| runs[i].columns.seed;
+        let dealt = batches(&runs, 4);
+        assert_eq!(dealt.len(), 4);
+        let mut all: Vec<usize> = dealt.concat();
+        all.sort_unstable();
+        assert_eq!(all, (0..15).collect::<Vec<_>>(), "every run once");
+        for batch in &dealt {
+            for s in batch.iter().map(|&i| seed(i)) {
+                let of_seed = (0..15).filter(|&i| seed(i) == s).count();
+                assert_eq!(batch.iter().filter(|&&i| seed(i) == s).count(), of_seed, "{dealt:?}");
+            }
+        }
+        let sizes: Vec<usize> = dealt.iter().map(Vec::len).collect();
+        assert!(sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 3, "{sizes:?}");
+        let cut = batches(&runs, 2);
+        assert_eq!(cut.len(), 8);
+        assert!(cut.iter().all(|batch| batch.len() <= 3), "{cut:?}");
+        assert_eq!(
+            batches(&runs, 15),
+            vec![(0..15).map(|k| (k % 3) * 5 + k / 3).collect::<Vec<_>>()]
+        );
     }
 
     /// Runs with equal track inputs share one track within a batch, and a shared-track row is
