@@ -11,7 +11,7 @@ use mr_model::{
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use study::damper_rig::{RigError, SinusoidStroke};
-use vehicle::simulation::{SensorNoise, SimulationError};
+use vehicle::simulation::{PerDamper, SensorBias, SensorNoise, SimulationError};
 
 #[derive(Subcommand, Debug)]
 pub enum DamperCommand {
@@ -26,7 +26,8 @@ pub enum DamperCommand {
     /// One MR damper on the test rig in closed loop: a law's controller commands it along the
     /// stroke `x = A sin 2πft` from rest; prints CSV `t [s],displacement [m],current [A],
     /// desired_force [N],force [N]` of every sample, and logs it as MCAP on request. The
-    /// controller sees the stroke and the force, with seeded sensor noise on request.
+    /// controller sees the stroke and the force, with seeded sensor noise and a constant bias on
+    /// request.
     Rig(RigArgs),
 }
 
@@ -58,6 +59,14 @@ pub struct RigArgs {
     /// 15-DOF run's `sensor_noise.force_n`; 0 = none).
     #[arg(long, default_value_t = 0.0)]
     noise_force: f64,
+    /// Constant bias on the stroke the controller sees (LVDT), m (a 15-DOF run's
+    /// `sensor_bias.displacement_m`; 0 = none).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    bias_displacement: f64,
+    /// Constant bias on the force the controller sees (strain gauge), N (a 15-DOF run's
+    /// `sensor_bias.force_n`; 0 = none).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    bias_force: f64,
     /// Also log the run as MCAP here (channels `/<law>/rig` and `/<law>/damper`).
     #[arg(long, value_name = "PATH")]
     mcap: Option<PathBuf>,
@@ -185,23 +194,29 @@ fn run_rig(args: &RigArgs) -> Result<(), CliError> {
         force_n: args.noise_force,
         ..SensorNoise::default()
     };
-    let record = study::damper_rig::run_law(&args.law, &stroke, noise).map_err(|e| match e {
-        RigError::Law(e) => CliError::input(format!("--law: {e}")),
-        RigError::Run(SimulationError::Invalid(e)) => CliError::input(format!(
-            "--{} {}: must be {}",
-            rig_flag(e.field),
-            e.value,
-            e.requirement
-        )),
-        RigError::Run(e) => CliError::run(e.to_string()),
-    })?;
+    let bias = SensorBias {
+        displacement_m: PerDamper::Every(args.bias_displacement),
+        force_n: PerDamper::Every(args.bias_force),
+        ..SensorBias::default()
+    };
+    let record =
+        study::damper_rig::run_law(&args.law, &stroke, noise, bias).map_err(|e| match e {
+            RigError::Law(e) => CliError::input(format!("--law: {e}")),
+            RigError::Run(SimulationError::Invalid(e)) => CliError::input(format!(
+                "--{} {}: must be {}",
+                rig_flag(e.field),
+                e.value,
+                e.requirement
+            )),
+            RigError::Run(e) => CliError::run(e.to_string()),
+        })?;
     if let Some(path) = &args.mcap {
         record.write_mcap(&args.law, path).map_err(|e| CliError::run(format!("--mcap: {e}")))?;
     }
     record.write_csv(BufWriter::new(std::io::stdout().lock())).map_err(CliError::output)
 }
 
-/// The flag of a [`SinusoidStroke`] or [`SensorNoise`] field.
+/// The flag of a [`SinusoidStroke`], [`SensorNoise`] or [`SensorBias`] field.
 fn rig_flag(field: &str) -> &str {
     match field {
         "frequency_hz" => "freq",
@@ -209,6 +224,8 @@ fn rig_flag(field: &str) -> &str {
         "dt_s" => "dt",
         "sensor_noise.displacement_m" => "noise-displacement",
         "sensor_noise.force_n" => "noise-force",
+        "sensor_bias.displacement_m" => "bias-displacement",
+        "sensor_bias.force_n" => "bias-force",
         other => other,
     }
 }

@@ -19,8 +19,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use vehicle::simulation::{
-    DamperController, DamperCurrent, RigSignals, SensorNoise, SimulationError, run_damper_rig,
-    velocity_amplitude_of_record,
+    DamperController, DamperCurrent, RigSignals, SensorBias, SensorNoise, SimulationError,
+    run_damper_rig, velocity_amplitude_of_record,
 };
 
 /// `mode` code: normal control, internal state from the force sensor.
@@ -615,7 +615,14 @@ impl Controller {
             let mut inner = self.lock();
             let mut tabled =
                 TabledController { inner: &mut inner, commands: Vec::with_capacity(n) };
-            let forces = run_damper_rig(signals, dt, plant, SensorNoise::default(), &mut tabled);
+            let forces = run_damper_rig(
+                signals,
+                dt,
+                plant,
+                SensorNoise::default(),
+                SensorBias::default(),
+                &mut tabled,
+            );
             (forces, tabled.commands)
         });
         let forces = forces.map_err(|e| PyValueError::new_err(e.to_string()))?;

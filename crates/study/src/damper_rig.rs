@@ -3,12 +3,13 @@
 //! `x = A sin 2πft` from rest; the plant is the controller's own VEP model (`docs/physics.md`
 //! §1) with the velocity amplitude estimated from the stroke, as for a recorded one. The
 //! controller sees the rig's sensors — the stroke (LVDT) and the damper force (strain gauge) —
-//! with the seeded Gaussian noise a 15-DOF run's `sensor_noise` describes ([`SensorNoise`]).
+//! with the seeded Gaussian noise and the constant bias a 15-DOF run's `sensor_noise` and
+//! `sensor_bias` describe ([`SensorNoise`], [`SensorBias`] of one damper).
 
 use controller::Controller;
 use mr_model::field;
 use vehicle::simulation::{
-    RigRecord, RigSignals, SensorNoise, SimulationError, Suspension, run_damper_rig,
+    RigRecord, RigSignals, SensorBias, SensorNoise, SimulationError, Suspension, run_damper_rig,
     velocity_amplitude_of_record,
 };
 
@@ -81,11 +82,13 @@ pub fn mr_laws() -> Vec<&'static str> {
 
 /// The MR damper under the law of preset `law` ([`mr_laws`]) on the rig along `stroke`, its
 /// controller seeing the stroke and the force with `noise` (displacement and force deviations;
-/// errors name `sensor_noise.<field>`): the record of every sample (the true signals).
+/// errors name `sensor_noise.<field>`) and `bias` (errors name `sensor_bias.<field>`): the
+/// record of every sample (the true signals).
 pub fn run_law(
     law: &str,
     stroke: &SinusoidStroke,
     noise: SensorNoise,
+    bias: SensorBias,
 ) -> Result<RigRecord, RigError> {
     let not_mr = || NameError { kind: "MR law", name: law.into(), expected: mr_laws() };
     let Some(Suspension::Mr { controller, .. }) = Suspension::preset(law) else {
@@ -96,7 +99,7 @@ pub fn run_law(
     let signals = RigSignals::stroke(&displacement, &velocity_amplitude);
     let law_controller = Controller::<f64, 1>::new(controller)
         .map_err(|e| RigError::Run(SimulationError::Controller(e)))?;
-    run_damper_rig(signals, stroke.dt_s, controller.damper, noise, law_controller)
+    run_damper_rig(signals, stroke.dt_s, controller.damper, noise, bias, law_controller)
         .map_err(RigError::Run)
 }
 
@@ -113,7 +116,8 @@ mod tests {
     /// estimate's `O((ω dt)²)`.
     #[test]
     fn passive_on_on_the_rig_is_the_forward_model_on_the_stroke() {
-        let record = run_law("passive-on", &STROKE, SensorNoise::default()).unwrap();
+        let record =
+            run_law("passive-on", &STROKE, SensorNoise::default(), SensorBias::default()).unwrap();
         assert_eq!(record.len(), 1001, "2 cycles of 500 samples, and the last");
         let current = controller::PassiveOnGains::default().current;
         assert!(record.current.iter().all(|&i| i == current), "{:?}", &record.current[..3]);
@@ -142,14 +146,18 @@ mod tests {
             (SinusoidStroke { cycles: 4000, ..STROKE }, "cycles"),
         ];
         for (stroke, field) in cases {
-            let error = run_law("nsf", &stroke, SensorNoise::default()).unwrap_err().to_string();
+            let error = run_law("nsf", &stroke, SensorNoise::default(), SensorBias::default())
+                .unwrap_err()
+                .to_string();
             assert!(error.contains(field), "{field}: {error}");
         }
-        let error = run_law("active-nsv", &STROKE, SensorNoise::default()).unwrap_err().to_string();
+        let error = run_law("active-nsv", &STROKE, SensorNoise::default(), SensorBias::default())
+            .unwrap_err()
+            .to_string();
         assert!(error.contains("active-nsv") && error.contains("clipped-nsv"), "{error}");
         assert!(!mr_laws().contains(&"passive"));
         let noise = SensorNoise { force_n: -1.0, ..SensorNoise::default() };
-        let error = run_law("nsf", &STROKE, noise).unwrap_err().to_string();
+        let error = run_law("nsf", &STROKE, noise, SensorBias::default()).unwrap_err().to_string();
         assert!(error.contains("sensor_noise.force_n") && error.contains("-1"), "{error}");
     }
 
@@ -159,8 +167,8 @@ mod tests {
     /// with zero deviations is the noiseless run.
     #[test]
     fn sensor_noise_changes_what_the_law_commands_and_zero_noise_changes_nothing() {
-        let run = |noise| run_law("clipped-nsv", &STROKE, noise).unwrap();
-        let quiet = run(SensorNoise::default());
+        let run = |noise| run_law("clipped-nsv", &STROKE, noise, SensorBias::default()).unwrap();
+        let quiet = run(SensorNoise::default(), SensorBias::default());
         let noise =
             SensorNoise { seed: 3, displacement_m: 1e-4, force_n: 200.0, ..SensorNoise::default() };
         let noisy = run(noise);

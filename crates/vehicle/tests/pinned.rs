@@ -16,8 +16,8 @@ mod common;
 
 use common::{fnv1a, without_rail_columns};
 use vehicle::simulation::{
-    QuarterCarSimulation, SensorNoise, SimulationConfig, Suspension, simulate,
-    simulate_quarter_car, write_csv,
+    PerDamper, QuarterCarSimulation, SensorBias, SensorNoise, SimulationConfig, Suspension,
+    simulate, simulate_quarter_car, write_csv,
 };
 
 fn csv_hash(config: &SimulationConfig, tag: &str) -> (u64, u64) {
@@ -63,27 +63,39 @@ fn every_vehicle_preset_gives_its_pinned_csv_and_summary() {
     assert_eq!(got, expected, "\n{}\n", got.join("\n"));
 }
 
-/// A clipped-NSV run with sensor noise on every signal: the noise draws are pinned too.
+/// A clipped-NSV run with sensor noise on every signal: the noise draws are pinned too. A zero
+/// bias given on every signal (per damper and for all) adds `+0.0` to each noisy sample and
+/// leaves the run as pinned.
 #[test]
 fn noisy_sensors_give_the_pinned_csv() {
-    let config = SimulationConfig {
-        sensor_noise: SensorNoise {
-            seed: 7,
-            displacement_m: 1e-5,
-            force_n: 5.0,
-            velocity_m_s: 1e-3,
-            acceleration_m_s2: 1e-2,
-            // Drawn last for each damper: a deviation would shift every later draw (0 draws none).
-            bogie_acceleration_m_s2: 0.0,
-        },
-        ..five_seconds(Suspension::preset("clipped-nsv").unwrap())
+    let zero_bias = SensorBias {
+        displacement_m: PerDamper::Each(vec![0.0; 4]),
+        force_n: PerDamper::Every(0.0),
+        velocity_m_s: PerDamper::Each(vec![0.0, -0.0, 0.0, 0.0]),
+        acceleration_m_s2: PerDamper::Every(-0.0),
+        bogie_acceleration_m_s2: PerDamper::Each(vec![0.0; 4]),
     };
-    let (csv, summary) = csv_hash(&config, "noisy");
-    assert_eq!(
-        (csv, summary),
-        (0xad73ee26bfcee81b, 0xaa866fcd5e31989f),
-        "got ({csv:#018x}, {summary:#018x})"
-    );
+    for sensor_bias in [SensorBias::default(), zero_bias] {
+        let config = SimulationConfig {
+            sensor_bias,
+            sensor_noise: SensorNoise {
+                seed: 7,
+                displacement_m: 1e-5,
+                force_n: 5.0,
+                velocity_m_s: 1e-3,
+                acceleration_m_s2: 1e-2,
+                // Drawn last for each damper: a deviation would shift every later draw (0 draws none).
+                bogie_acceleration_m_s2: 0.0,
+            },
+            ..five_seconds(Suspension::preset("clipped-nsv").unwrap())
+        };
+        let (csv, summary) = csv_hash(&config, "noisy");
+        assert_eq!(
+            (csv, summary),
+            (0xad73ee26bfcee81b, 0xaa866fcd5e31989f),
+            "got ({csv:#018x}, {summary:#018x})"
+        );
+    }
 }
 
 /// (law, result hash) of a 10 s quarter-car run (the default run before it became 40 s).

@@ -2,7 +2,8 @@
 //! time grid under the sampled-data contract of `docs/physics.md` §5:
 //!
 //! - at every control instant (`n % steps_per_tick == 0`) the sensors are sampled from the plant
-//!   (with optional seeded noise) and the controller answers with one current per damper;
+//!   (with optional seeded noise and constant bias) and the controller answers with one current
+//!   per damper;
 //! - the currents are held until the next tick (zero-order hold);
 //! - the plant takes one step with the damper forces held (or with an ideal law evaluated at
 //!   every stage), then each MR damper model is advanced over the same step with the damper
@@ -17,7 +18,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::mr_dampers::PlantDampers;
 use super::plant::{DamperForces, DamperMotion, IdealLaw, Plant};
-use super::{DamperController, SensorNoise, SimulationError, TimeGrid};
+use super::{DamperController, SensorBias, SensorNoise, SimulationError, TimeGrid};
 
 /// What drives the lateral dampers of a [`ClosedLoop`].
 pub enum Actuation<C> {
@@ -37,6 +38,9 @@ pub enum Actuation<C> {
         damper: DamperModel<f64>,
         /// Sensor noise added at the control instants.
         noise: SensorNoise,
+        /// Constant sensor bias added at the control instants (validated for the plant's `N`
+        /// dampers when the loop runs).
+        bias: SensorBias,
     },
 }
 
@@ -89,26 +93,52 @@ pub struct ClosedLoop<P, C, const N: usize> {
     grid: TimeGrid,
 }
 
-/// Seeded Gaussian sensor noise (Box–Muller); draws nothing when a deviation is 0.
-struct Noise {
+/// The six signals of one damper's sample, in the fixed order of the noise draws and of
+/// [`SensorBias::of_damper`]: displacement, force, body velocity, body acceleration, bogie
+/// velocity, bogie acceleration.
+#[inline(always)]
+fn signals_mut(signals: &mut DamperSignals<f64>) -> [&mut Option<f64>; 6] {
+    [
+        &mut signals.displacement,
+        &mut signals.force,
+        &mut signals.body_velocity,
+        &mut signals.body_acceleration,
+        &mut signals.bogie_velocity,
+        &mut signals.bogie_acceleration,
+    ]
+}
+
+/// What the sensors add to the true signals of `N` dampers: seeded Gaussian noise (Box–Muller;
+/// nothing drawn where a deviation is 0) and a constant bias per damper and signal.
+struct SensorErrors<const N: usize> {
     rng: ChaCha8Rng,
-    config: SensorNoise,
-    /// Every deviation is 0 (the default): no signal is ever drawn for.
+    /// Standard deviation of each signal ([`signals_mut`] order), the same on every damper.
+    deviation: [f64; 6],
+    /// Bias of each damper's signals ([`signals_mut`] order).
+    bias: [[f64; 6]; N],
+    /// Every deviation and every bias is 0 (the default): no per-signal work but the `+ 0.0`.
     silent: bool,
 }
 
-impl Noise {
-    fn new(config: SensorNoise) -> Self {
-        let silent = [
-            config.displacement_m,
-            config.force_n,
-            config.velocity_m_s,
-            config.acceleration_m_s2,
-            config.bogie_acceleration_m_s2,
-        ]
-        .iter()
-        .all(|&deviation| deviation == 0.0);
-        Self { rng: ChaCha8Rng::seed_from_u64(config.seed), config, silent }
+impl<const N: usize> SensorErrors<N> {
+    /// The errors of `noise` and `bias`; `bias` is checked for `N` dampers.
+    fn new(noise: SensorNoise, bias: &SensorBias) -> Result<Self, SimulationError> {
+        bias.validate(N)?;
+        let deviation = [
+            noise.displacement_m,
+            noise.force_n,
+            noise.velocity_m_s,
+            noise.acceleration_m_s2,
+            noise.velocity_m_s,
+            noise.bogie_acceleration_m_s2,
+        ];
+        let silent = deviation.iter().all(|&d| d == 0.0) && bias.is_zero();
+        Ok(Self {
+            rng: ChaCha8Rng::seed_from_u64(noise.seed),
+            deviation,
+            bias: core::array::from_fn(|d| bias.of_damper(d)),
+            silent,
+        })
     }
 
     #[inline(always)]
@@ -121,41 +151,26 @@ impl Noise {
         deviation * (-2.0 * u1.ln()).sqrt() * (core::f64::consts::TAU * u2).cos()
     }
 
-    /// Adds noise to every signal present, in a fixed order (displacement, force, body velocity,
-    /// body acceleration, bogie velocity, bogie acceleration) so a seed gives the same draws on
-    /// every plant.
+    /// Adds noise, then damper `d`'s bias, to every signal present, in the [`signals_mut`]
+    /// order, so that a seed gives the same draws on every plant and with any bias. A zero bias
+    /// adds `+0.0` to the noisy sample, which leaves it bit for bit as it was (the sum of a
+    /// sample and its noise is never −0.0 unless both are).
     #[inline(always)]
-    fn corrupt(&mut self, signals: &mut DamperSignals<f64>) {
+    fn corrupt(&mut self, d: usize, signals: &mut DamperSignals<f64>) {
         if self.silent {
-            // Every draw is 0: each signal becomes `x + 0.0`, which is `x` except that −0.0
-            // turns into +0.0 — kept, so that a silent run is bit for bit the noisy path with
-            // zero deviations, without its per-signal branches.
-            for value in [
-                &mut signals.displacement,
-                &mut signals.force,
-                &mut signals.body_velocity,
-                &mut signals.body_acceleration,
-                &mut signals.bogie_velocity,
-                &mut signals.bogie_acceleration,
-            ]
-            .into_iter()
-            .flatten()
-            {
+            // Every draw and bias is 0: each signal becomes `x + 0.0`, which is `x` except that
+            // −0.0 turns into +0.0 — kept, so that a silent run is bit for bit the noisy path
+            // with zero deviations and biases, without its per-signal branches.
+            for value in signals_mut(signals).into_iter().flatten() {
                 *value += 0.0;
             }
             return;
         }
-        let c = self.config;
-        for (signal, deviation) in [
-            (&mut signals.displacement, c.displacement_m),
-            (&mut signals.force, c.force_n),
-            (&mut signals.body_velocity, c.velocity_m_s),
-            (&mut signals.body_acceleration, c.acceleration_m_s2),
-            (&mut signals.bogie_velocity, c.velocity_m_s),
-            (&mut signals.bogie_acceleration, c.bogie_acceleration_m_s2),
-        ] {
+        let (deviation, bias) = (self.deviation, self.bias[d]);
+        for ((signal, deviation), bias) in signals_mut(signals).into_iter().zip(deviation).zip(bias)
+        {
             if let Some(value) = signal {
-                *value += self.gaussian(deviation);
+                *value = (*value + self.gaussian(deviation)) + bias;
             }
         }
     }
@@ -185,9 +200,9 @@ impl<P: Plant<N>, C: DamperController<N>, const N: usize> ClosedLoop<P, C, N> {
         let TimeGrid { steps, steps_per_tick, dt } = self.grid;
         let tick_dt = dt * steps_per_tick as f64;
         let plant = &mut self.plant;
-        let (mut controller, damper, mut noise, ideal) = match &mut self.actuation {
-            Actuation::Mr { controller, damper, noise } => {
-                (Some(controller), Some(*damper), Some(Noise::new(*noise)), None)
+        let (mut controller, damper, mut sensor_errors, ideal) = match &mut self.actuation {
+            Actuation::Mr { controller, damper, noise, bias } => {
+                (Some(controller), Some(*damper), Some(SensorErrors::<N>::new(*noise, bias)?), None)
             }
             Actuation::Ideal(law) => {
                 (None, None, None, Some(IdealLaw { law: *law, semi_active: false }))
@@ -217,7 +232,7 @@ impl<P: Plant<N>, C: DamperController<N>, const N: usize> ClosedLoop<P, C, N> {
             if n % INTERRUPT_STEPS == 0 && !observer.keep_going() {
                 return Err(SimulationError::Interrupted { time_s: t });
             }
-            if let (Some(controller), Some(noise)) = (&mut controller, &mut noise)
+            if let (Some(controller), Some(errors)) = (&mut controller, &mut sensor_errors)
                 && n % steps_per_tick == 0
             {
                 // Built in place, not as `Frame::new` overwritten (a copy of every signal per tick).
@@ -225,9 +240,10 @@ impl<P: Plant<N>, C: DamperController<N>, const N: usize> ClosedLoop<P, C, N> {
                     dt: tick_dt,
                     dampers: plant.sensors(&motion, &body_acceleration, &bogie_acceleration),
                 };
-                for (signals, force) in frame.dampers.iter_mut().zip(&damper_force) {
+                for (d, (signals, force)) in frame.dampers.iter_mut().zip(&damper_force).enumerate()
+                {
                     signals.force = Some(*force);
-                    noise.corrupt(signals);
+                    errors.corrupt(d, signals);
                 }
                 let commands = controller.tick(&frame)?;
                 ticks += 1;

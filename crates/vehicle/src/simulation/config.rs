@@ -11,6 +11,8 @@ use crate::lateral::LateralParams;
 use crate::track::{TrackConfig, TrackError};
 use crate::validate::ParamError;
 
+use super::SensorBias;
+
 /// The lateral secondary dampers of a run.
 ///
 /// In TOML: `[suspension] kind = "hydraulic"`, or `kind = "mr"` with a `[suspension.controller]`
@@ -292,6 +294,10 @@ pub struct SimulationConfig {
     pub control_period_s: f64,
     /// Sensor noise (off by default).
     pub sensor_noise: SensorNoise,
+    /// Constant sensor bias, per signal and optionally per damper (ll, lr, tl, tr; none by
+    /// default, and then not written out, so that a run's config reads as before the field).
+    #[serde(skip_serializing_if = "SensorBias::is_zero")]
+    pub sensor_bias: SensorBias,
     /// Wheel–rail contact model: `"thesis-spring"` (default) or `"creep"`.
     pub contact: ContactModel,
     /// Creep-contact parameters (used with `contact = "creep"`).
@@ -310,6 +316,7 @@ impl Default for SimulationConfig {
             dt_s: 1e-3,
             control_period_s: 1e-3,
             sensor_noise: SensorNoise::default(),
+            sensor_bias: SensorBias::default(),
             contact: ContactModel::default(),
             creep: CreepConfig::default(),
         }
@@ -498,6 +505,7 @@ impl SimulationConfig {
             }
         }
         self.sensor_noise.validate()?;
+        self.sensor_bias.validate(4)?;
         Ok(grid)
     }
 }

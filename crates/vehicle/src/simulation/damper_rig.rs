@@ -12,7 +12,7 @@ use super::closed_loop::{Actuation, ClosedLoop, Observer, StepView};
 use super::output::{McapRows, csv_header, csv_line};
 use super::plant::{DamperForces, DamperMotion, Plant};
 use super::record::Column;
-use super::{DamperController, SensorNoise, SimulationError, TimeGrid};
+use super::{DamperController, SensorBias, SensorNoise, SimulationError, TimeGrid};
 use mr_model::{DamperModel, VepParams};
 
 /// The recorded signals that drive a rig run, one sample per step of `dt`.
@@ -273,25 +273,27 @@ pub fn velocity_amplitude_of_record(x: &[f64], dt: f64) -> Vec<f64> {
 
 /// Runs the MR damper `damper` on the rig through `signals` sampled every `dt` (s), commanded by
 /// `controller` at every sample; returns the record of every sample. The damper starts relaxed
-/// (force `f0`). `noise` corrupts what the controller sees — the displacement, the force and
-/// each absolute signal present — as in a 15-DOF run ([`SensorNoise`]; the default is none);
-/// the record holds the true signals.
+/// (force `f0`). `noise` and `bias` corrupt what the controller sees — the displacement, the
+/// force and each absolute signal present — as in a 15-DOF run ([`SensorNoise`],
+/// [`SensorBias`] of one damper; the defaults are none); the record holds the true signals.
 pub fn run_damper_rig<C: DamperController<1>>(
     signals: RigSignals<'_>,
     dt: f64,
     damper: VepParams<f64>,
     noise: SensorNoise,
+    bias: SensorBias,
     controller: C,
 ) -> Result<RigRecord, SimulationError> {
     signals.validate()?;
     noise.validate()?;
+    bias.validate(1)?;
     damper.validate().map_err(SimulationError::Damper)?;
     if !(dt.is_finite() && dt > 0.0) {
         return Err(SimulationError::invalid("dt", dt, "finite and > 0 s"));
     }
     let samples = signals.displacement.len();
     let grid = TimeGrid { steps: samples, steps_per_tick: 1, dt };
-    let actuation = Actuation::Mr { controller, damper: DamperModel::Vep(damper), noise };
+    let actuation = Actuation::Mr { controller, damper: DamperModel::Vep(damper), noise, bias };
     let mut closed_loop = ClosedLoop::new(DamperRig { signals, sample: 0 }, actuation, grid);
     let mut record = RigRecord::default();
     closed_loop.run(&mut record)?;
@@ -319,7 +321,9 @@ mod tests {
         let signals = RigSignals::stroke(&x, &vm);
         let params = VepParams::default();
         let law = Controller::<f64, 1>::new(config).unwrap();
-        let forces = run_damper_rig(signals, dt, params, SensorNoise::default(), law).unwrap();
+        let forces =
+            run_damper_rig(signals, dt, params, SensorNoise::default(), SensorBias::default(), law)
+                .unwrap();
         let mut state = DamperState::at_rest(x[0]);
         let mut expected = vec![state.force_at(&params, x[0])];
         for k in 1..x.len() {

@@ -6,7 +6,8 @@
 //! damper is the mr-model forward model with its own state, advanced after the plant step with the
 //! damper displacement at the step end and the held current; its force is held over the next
 //! plant step (explicit coupling, first order in `dt`; the convergence test bounds its error).
-//! Sensors are sampled from the plant at the control instants, with optional seeded noise.
+//! Sensors are sampled from the plant at the control instants, with optional seeded noise and
+//! constant bias.
 
 mod batch;
 mod closed_loop;
@@ -19,6 +20,7 @@ mod plant;
 mod quarter_car;
 mod record;
 mod run;
+mod sensor_bias;
 mod summary;
 pub(crate) mod vehicle_plant;
 
@@ -37,5 +39,6 @@ pub use run::{
     SimulationResult, ValidRun, VehicleLoop, simulate, simulate_on_track, simulate_on_track_until,
     simulate_until, simulate_with_controller, track_for,
 };
+pub use sensor_bias::{PerDamper, SensorBias};
 pub use summary::{BogieCriterion, FloorComfort, Summary, SummaryRows};
 pub use vehicle_plant::{VehiclePlant, VehicleRows};

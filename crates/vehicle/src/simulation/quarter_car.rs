@@ -11,7 +11,7 @@ use super::closed_loop::{Actuation, ClosedLoop, Observer, StepView, damper_veloc
 use super::output::McapRows;
 use super::plant::{DamperForces, DamperMotion, Plant};
 use super::record::Column;
-use super::{DamperController, SensorNoise, SimulationError, Suspension, TimeGrid};
+use super::{DamperController, SensorBias, SensorNoise, SimulationError, Suspension, TimeGrid};
 use crate::quarter_car::{QuarterCar, QuarterCarOutputs, QuarterCarParams, QuarterCarState};
 use crate::signal::max_abs;
 
@@ -42,6 +42,10 @@ pub struct QuarterCarSimulation {
     pub steady_window_s: f64,
     /// Sensor noise on the controller's signals (off by default).
     pub sensor_noise: SensorNoise,
+    /// Constant sensor bias on the controller's signals (none by default, and then not written
+    /// out); a list holds one entry, the one damper's.
+    #[serde(skip_serializing_if = "SensorBias::is_zero")]
+    pub sensor_bias: SensorBias,
 }
 
 impl Default for QuarterCarSimulation {
@@ -57,6 +61,7 @@ impl Default for QuarterCarSimulation {
             control_period_s: 1e-3,
             steady_window_s: 2.0,
             sensor_noise: SensorNoise::default(),
+            sensor_bias: SensorBias::default(),
         }
     }
 }
@@ -298,6 +303,7 @@ impl QuarterCarSimulation {
             _ => {}
         }
         self.sensor_noise.validate()?;
+        self.sensor_bias.validate(1)?;
         Ok(grid)
     }
 
@@ -342,6 +348,7 @@ impl QuarterCarSimulation {
                 controller,
                 damper: self.suspension.plant_model(&self.damper),
                 noise: self.sensor_noise,
+                bias: self.sensor_bias.clone(),
             },
             (Suspension::Mr { .. }, None) => unreachable!("build passes the MR controller"),
         };

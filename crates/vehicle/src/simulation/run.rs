@@ -166,6 +166,7 @@ impl<'c> ValidRun<'c> {
                     controller,
                     damper: config.plant_damper(),
                     noise: config.sensor_noise,
+                    bias: config.sensor_bias.clone(),
                 },
             ),
             (Suspension::Mr { .. }, None) => unreachable!("build passes the MR controller"),
