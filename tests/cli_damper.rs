@@ -369,3 +369,37 @@ fn rig_sensor_noise_changes_the_run_and_no_noise_is_the_run_before_noise() {
         assert!(stderr.contains(&format!("{flag} -1")) && stderr.lines().count() == 1, "{stderr}");
     }
 }
+
+/// `damper rig --bias-displacement M --bias-force F`: zero biases print what the rig printed
+/// before it had bias options (the fingerprint above); an LVDT bias `b` moves every desired force
+/// of NSF (`f = k x + f_c sign v`, k = −15 kN/m) by `k b` on the same true stroke, and a force
+/// bias changes the currents (the force sensor feeds the observer); a negative bias is a bias, a
+/// non-finite one is refused naming its flag.
+#[test]
+fn rig_sensor_bias_shifts_the_demand_and_zero_bias_is_the_run_before_bias() {
+    let args = ["damper", "rig", "--law", "nsf", "--freq", "2", "--amp", "0.01"];
+    let run = |extra: &[&str]| {
+        let output = mrtrain(&[&args[..], extra].concat());
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        String::from_utf8(output.stdout).unwrap()
+    };
+    let column = |csv: &str, k: usize| -> Vec<f64> {
+        csv.lines().skip(1).map(|l| l.split(',').nth(k).unwrap().parse().unwrap()).collect()
+    };
+    let quiet = run(&[]);
+    assert_eq!(run(&["--bias-displacement", "0", "--bias-force", "0"]), quiet);
+    let biased = run(&["--bias-displacement", "-0.002"]);
+    assert_eq!(column(&biased, 1), column(&quiet, 1), "the true stroke");
+    let shift: Vec<f64> =
+        column(&biased, 3).iter().zip(column(&quiet, 3)).map(|(b, q)| b - q).collect();
+    assert!(shift.iter().all(|s| (s - 30.0).abs() < 1e-6), "k b = 30 N: {:?}", &shift[..4]);
+    let forced = run(&["--bias-force", "300"]);
+    let changed = column(&forced, 2).iter().zip(column(&quiet, 2)).filter(|(a, b)| *a != b).count();
+    assert!(changed > 100, "{changed} currents changed");
+    for (flag, value) in [("--bias-force", "nan"), ("--bias-displacement", "inf")] {
+        let output = mrtrain(&[&args[..], &[flag, value]].concat());
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(flag) && stderr.lines().count() == 1, "{stderr}");
+    }
+}

@@ -391,6 +391,33 @@ def test_bad_config_values_name_the_field() -> None:
         mrtrain.simulate_vehicle(config={"track": {"kind": "random", "sed": 1}})
     with pytest.raises(ValueError, match="sensor_noise.force_n"):
         mrtrain.simulate_vehicle(config={"sensor_noise": {"force_n": -1.0}}, duration_s=0.5)
+    for bias in [{"force_n": float("nan")}, {"acceleration_m_s2": [0.1, 0.1, float("inf"), 0.1]},
+                 {"displacement_m": [1e-3, 1e-3, 1e-3]}]:
+        field = next(iter(bias))
+        with pytest.raises(ValueError, match=f"sensor_bias.{field}"):
+            mrtrain.simulate_vehicle(config={"sensor_bias": bias}, duration_s=0.5)
+    with pytest.raises(ValueError, match="sensor_bias.velocity_m_s"):
+        mrtrain.simulate_quarter_car(
+            "skyhook", config={"sensor_bias": {"velocity_m_s": [0.01] * 4}}, duration_s=1.0,
+            steady_window_s=0.5,
+        )
+
+
+def test_sensor_bias_is_set_in_the_config_dict_like_the_noise() -> None:
+    """A `sensor_bias` table beside `sensor_noise`: a zero bias (per damper) is the run without
+    one, an LVDT bias on clipped NSV changes its currents, and the bias is in the run's config."""
+    quiet = mrtrain.simulate_vehicle("clipped-nsv", duration_s=SHORT)
+    zero = mrtrain.simulate_vehicle(
+        "clipped-nsv", duration_s=SHORT, config={"sensor_bias": {"displacement_m": [0.0] * 4}}
+    )
+    np.testing.assert_array_equal(zero["ll_current"], quiet["ll_current"])
+    assert "sensor_bias" not in quiet.config
+    bias = {"displacement_m": [2e-3, 2e-3, -2e-3, -2e-3], "force_n": 50.0}
+    biased = mrtrain.simulate_vehicle("clipped-nsv", duration_s=SHORT, config={"sensor_bias": bias})
+    assert biased.config["sensor_bias"]["displacement_m"] == bias["displacement_m"]
+    assert biased.config["sensor_bias"]["force_n"] == 50.0
+    assert not np.array_equal(biased["ll_current"], quiet["ll_current"])
+    assert not np.array_equal(biased["ll_current"], biased["tl_current"])
 
 
 def test_bad_batch_and_result_requests() -> None:

@@ -104,7 +104,8 @@ quarter_car_arrays! {
 ///
 /// `config` is a dict, TOML text or TOML file of the `QuarterCarSimulation` schema (`plant`,
 /// `damper`, `suspension`, `track_amplitude_m` (default 0.01), `track_frequency_hz` (2),
-/// `duration_s` (10), `dt_s` (1e-3), `control_period_s` (1e-3), `steady_window_s` (2));
+/// `duration_s` (10), `dt_s` (1e-3), `control_period_s` (1e-3), `steady_window_s` (2),
+/// `sensor_noise`, `sensor_bias` (none));
 /// `overrides` set top-level fields of it by keyword (`duration_s=4`, `plant={...}`, …;
 /// unknown names raise `ValueError`). `law` (`None`: the config's suspension, passive by
 /// default) is a preset with the quarter-car gains of the thesis — "passive", "passive-off",

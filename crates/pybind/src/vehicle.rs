@@ -21,8 +21,9 @@ use vehicle::simulation::{SimulationError, Suspension};
 ///
 /// The run is `config` (a dict, TOML text or TOML file of the `SimulationConfig` schema:
 /// `vehicle`, `damper`, `suspension`, `track`, `speed_m_s`, `duration_s`, `dt_s`,
-/// `control_period_s`, `sensor_noise`; omitted fields keep the thesis values) with the keywords
-/// on top; every keyword left `None` keeps the config's value (defaults in parentheses):
+/// `control_period_s`, `sensor_noise`, `sensor_bias`; omitted fields keep the thesis values) with
+/// the keywords on top; every keyword left `None` keeps the config's value (defaults in
+/// parentheses):
 /// `suspension` a preset name ("passive" (default), "passive-off", "passive-on", "clipped-nsv",
 /// "nsf", "skyhook", …, "active-nsv"), a dict of the `Suspension` schema, or a `Controller`
 /// (driving four MR dampers); `speed_kmh` (300) or `speed_m_s` (83.3); `duration_s` (30); `dt_s`

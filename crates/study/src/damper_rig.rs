@@ -168,7 +168,7 @@ mod tests {
     #[test]
     fn sensor_noise_changes_what_the_law_commands_and_zero_noise_changes_nothing() {
         let run = |noise| run_law("clipped-nsv", &STROKE, noise, SensorBias::default()).unwrap();
-        let quiet = run(SensorNoise::default(), SensorBias::default());
+        let quiet = run(SensorNoise::default());
         let noise =
             SensorNoise { seed: 3, displacement_m: 1e-4, force_n: 200.0, ..SensorNoise::default() };
         let noisy = run(noise);
@@ -179,5 +179,51 @@ mod tests {
         assert_eq!(run(noise), noisy, "seeded: the same draws");
         assert_ne!(run(SensorNoise { seed: 4, ..noise }), noisy);
         assert_eq!(run(SensorNoise { seed: 9, ..SensorNoise::default() }), quiet);
+    }
+
+    /// An LVDT bias `b` reaches the law and only the law: negative stiffness `f = k x + …` reads
+    /// `x + b`, so on the rig's prescribed stroke every desired force of clipped NSV and of NSF
+    /// is the unbiased run's plus `k b` (the differentiator starts at the first sample, so the
+    /// rate it gives is the same; `vm` and the observer see the offset, hence other currents),
+    /// while the recorded stroke is the true one. A zero bias, for all or as a list of the one
+    /// damper, is the unbiased run bit for bit; a NaN bias is refused naming its field.
+    #[test]
+    fn a_displacement_bias_shifts_the_negative_stiffness_demand_by_k_b() {
+        use vehicle::simulation::PerDamper;
+        let bias = 2e-3;
+        for law in ["clipped-nsv", "nsf"] {
+            let stiffness = match Suspension::preset(law) {
+                Some(Suspension::Mr { controller, .. }) => match controller.law {
+                    controller::LawConfig::Nsv(g) => g.stiffness,
+                    controller::LawConfig::Nsf(g) => g.stiffness,
+                    other => panic!("{other:?}"),
+                },
+                other => panic!("{other:?}"),
+            };
+            let run = |displacement_m| {
+                let bias = SensorBias { displacement_m, ..SensorBias::default() };
+                run_law(law, &STROKE, SensorNoise::default(), bias).unwrap()
+            };
+            let quiet = run(PerDamper::Every(0.0));
+            assert_eq!(run(PerDamper::Each(vec![0.0])), quiet, "{law}: zero bias changes nothing");
+            let biased = run(PerDamper::Every(bias));
+            assert_eq!(biased.displacement, quiet.displacement, "{law}: the true stroke");
+            let finite = |r: &RigRecord| r.desired_force.iter().all(|f| f.is_finite());
+            assert!(finite(&quiet) && finite(&biased), "{law}: no tick on the safe current");
+            let peak = quiet.desired_force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+            let worst = biased
+                .desired_force
+                .iter()
+                .zip(&quiet.desired_force)
+                .map(|(b, q)| (b - q - stiffness * bias).abs())
+                .fold(0.0f64, f64::max);
+            assert!(worst < 1e-9 * peak, "{law}: {worst} N off k b = {} N", stiffness * bias);
+            let changed = biased.current.iter().zip(&quiet.current).filter(|(a, b)| a != b).count();
+            assert!(changed > quiet.len() / 10, "{law}: {changed} currents changed");
+        }
+        let nan =
+            SensorBias { displacement_m: PerDamper::Every(f64::NAN), ..SensorBias::default() };
+        let error = run_law("nsf", &STROKE, SensorNoise::default(), nan).unwrap_err().to_string();
+        assert!(error.contains("`sensor_bias.displacement_m` = NaN"), "{error}");
     }
 }
