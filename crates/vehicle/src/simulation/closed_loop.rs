@@ -151,26 +151,34 @@ impl<const N: usize> SensorErrors<N> {
         deviation * (-2.0 * u1.ln()).sqrt() * (core::f64::consts::TAU * u2).cos()
     }
 
-    /// Adds noise, then damper `d`'s bias, to every signal present, in the [`signals_mut`]
-    /// order, so that a seed gives the same draws on every plant and with any bias. A zero bias
-    /// adds `+0.0` to the noisy sample, which leaves it bit for bit as it was (the sum of a
-    /// sample and its noise is never −0.0 unless both are).
+    /// Fills in each damper's measured force (`force`, N) and adds the errors to every signal
+    /// present: per damper noise, then its bias, in the [`signals_mut`] order, so that a seed
+    /// gives the same draws on every plant and with any bias. A zero bias adds `+0.0` to the
+    /// noisy sample, which leaves it bit for bit as it was (the sum of a sample and its noise is
+    /// −0.0 only if both are).
     #[inline(always)]
-    fn corrupt(&mut self, d: usize, signals: &mut DamperSignals<f64>) {
+    fn sample(&mut self, dampers: &mut [DamperSignals<f64>; N], force: &[f64; N]) {
         if self.silent {
             // Every draw and bias is 0: each signal becomes `x + 0.0`, which is `x` except that
             // −0.0 turns into +0.0 — kept, so that a silent run is bit for bit the noisy path
             // with zero deviations and biases, without its per-signal branches.
-            for value in signals_mut(signals).into_iter().flatten() {
-                *value += 0.0;
+            for (signals, force) in dampers.iter_mut().zip(force) {
+                signals.force = Some(*force);
+                for value in signals_mut(signals).into_iter().flatten() {
+                    *value += 0.0;
+                }
             }
             return;
         }
-        let (deviation, bias) = (self.deviation, self.bias[d]);
-        for ((signal, deviation), bias) in signals_mut(signals).into_iter().zip(deviation).zip(bias)
-        {
-            if let Some(value) = signal {
-                *value = (*value + self.gaussian(deviation)) + bias;
+        for (d, (signals, force)) in dampers.iter_mut().zip(force).enumerate() {
+            signals.force = Some(*force);
+            let (deviation, bias) = (self.deviation, self.bias[d]);
+            for ((signal, deviation), bias) in
+                signals_mut(signals).into_iter().zip(deviation).zip(bias)
+            {
+                if let Some(value) = signal {
+                    *value = (*value + self.gaussian(deviation)) + bias;
+                }
             }
         }
     }
@@ -240,11 +248,7 @@ impl<P: Plant<N>, C: DamperController<N>, const N: usize> ClosedLoop<P, C, N> {
                     dt: tick_dt,
                     dampers: plant.sensors(&motion, &body_acceleration, &bogie_acceleration),
                 };
-                for (d, (signals, force)) in frame.dampers.iter_mut().zip(&damper_force).enumerate()
-                {
-                    signals.force = Some(*force);
-                    errors.corrupt(d, signals);
-                }
+                errors.sample(&mut frame.dampers, &damper_force);
                 let commands = controller.tick(&frame)?;
                 ticks += 1;
                 for (d, command) in commands.iter().enumerate() {
