@@ -505,7 +505,7 @@ impl SimulationConfig {
             }
         }
         self.sensor_noise.validate()?;
-        self.sensor_bias.validate(4)?;
+        self.sensor_bias.validate(super::record::DAMPER_NAMES.len())?;
         Ok(grid)
     }
 }
