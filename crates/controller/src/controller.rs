@@ -133,7 +133,7 @@ impl<T: Real, const N: usize> Controller<T, N> {
     /// A damper's command is a pure function of its memory and its signals, so a damper whose
     /// memory equals the previous damper's and whose signals equal that damper's gets its
     /// command without being computed again. In the 15-DOF vehicle the two dampers of a truck see
-    /// the same relative motion, and without sensor noise they are computed once; the shared
+    /// the same relative motion, and without sensor noise (and with equal biases) they are computed once; the shared
     /// memory is not even copied until their signals part.
     #[inline(always)]
     pub fn tick(&mut self, frame: &Frame<T, N>) -> [DamperCommand<T>; N] {
