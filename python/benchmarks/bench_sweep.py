@@ -5,8 +5,9 @@ Dask per-task overhead.
     python python/benchmarks/bench_sweep.py [--runs 32] [--duration 30] [--workers 2]
         [--batch-sizes 16,32] [--repeat 3] [--worker-profile on|off] [--json]
 
-Each configuration is timed ``--repeat`` times (the median and the spread are printed: the
-machine may be shared). The cluster is started once before the timings (its start-up time is
+Each configuration is timed ``--repeat`` times, the backends taking turns within a repeat (the
+median and the spread are printed, and the median of the per-repeat ratios: the machine may be
+shared, and its speed drifts). The cluster is started once before the timings (its start-up time is
 printed apart). Every Dask table is checked to equal the local one bit for bit (all columns but
 ``wall_time_s``). The per-task overhead is measured on a sweep of near-empty runs (10 ms
 simulated, one run per task): ``(Dask wall − local wall) · workers / tasks``.
@@ -79,10 +80,6 @@ def main() -> None:
         "workers": args.workers,
         "worker_profile": args.worker_profile,
     }
-    walls, local = timed(
-        args.repeat, lambda: mrtrain.sweep(sweep, threads=args.workers, progress=False)
-    )
-    report["local"] = summary(walls, runs)
     started = time.perf_counter()
     profile = {"distributed.worker.profile.enabled": args.worker_profile == "on"}
     with dask.config.set(profile), distributed.LocalCluster(
@@ -90,19 +87,38 @@ def main() -> None:
     ) as cluster, distributed.Client(cluster) as client:
         client.run(lambda: __import__("mrtrain"))  # import in every worker before timing
         report["cluster_start_s"] = time.perf_counter() - started
-        reference = local.drop(columns="wall_time_s")
-        for batch in [int(b) for b in args.batch_sizes.split(",")]:
-            walls, table = timed(
-                args.repeat,
-                lambda: mrtrain.sweep(
-                    sweep, backend="dask", client=client, batch_size=batch, progress=False
-                ),
+        batches = [int(b) for b in args.batch_sizes.split(",")]
+        backends: Dict[str, Callable[[], Any]] = {
+            "local": lambda: mrtrain.sweep(sweep, threads=args.workers, progress=False)
+        }
+        for batch in batches:
+            backends[f"dask_batch_{batch}"] = lambda batch=batch: mrtrain.sweep(
+                sweep, backend="dask", client=client, batch_size=batch, progress=False
             )
-            identical = table.drop(columns="wall_time_s").equals(reference)
-            entry = summary(walls, runs)
-            entry["identical_to_local"] = identical
-            entry["relative_to_local"] = entry["runs_per_s_median"] / report["local"]["runs_per_s_median"]
-            report[f"dask_batch_{batch}"] = entry
+        for run in backends.values():  # warm up: the first sweep of a process is slower
+            run()
+        # The backends take turns within each repeat: this VM's speed drifts over minutes, and
+        # timing every local repeat before every Dask one measured the drift (81-93 %).
+        walls: Dict[str, List[float]] = {name: [] for name in backends}
+        tables: Dict[str, Any] = {}
+        for _ in range(args.repeat):
+            for name, run in backends.items():
+                start = time.perf_counter()
+                tables[name] = run()
+                walls[name].append(time.perf_counter() - start)
+        report["local"] = summary(walls["local"], runs)
+        reference = tables["local"].drop(columns="wall_time_s")
+        for batch in batches:
+            name = f"dask_batch_{batch}"
+            entry = summary(walls[name], runs)
+            entry["identical_to_local"] = tables[name].drop(columns="wall_time_s").equals(reference)
+            entry["relative_to_local"] = (
+                entry["runs_per_s_median"] / report["local"]["runs_per_s_median"]
+            )
+            # the ratio within each repeat, local and Dask timed back to back
+            paired = sorted(l / d for l, d in zip(walls["local"], walls[name]))
+            entry["relative_to_local_paired_median"] = statistics.median(paired)
+            report[name] = entry
         tiny = description(args.overhead_tasks, 0.01)
         tasks = len(mrtrain._native.sweep_runs(tiny))
         local_tiny, _ = timed(
@@ -133,7 +149,8 @@ def main() -> None:
             extra = ""
             if "relative_to_local" in entry:
                 extra = (
-                    f"  {100 * entry['relative_to_local']:.1f} % of local, identical:"
+                    f"  {100 * entry['relative_to_local']:.1f} % of local (paired:"
+                    f" {100 * entry['relative_to_local_paired_median']:.1f} %), identical:"
                     f" {entry['identical_to_local']}"
                 )
             print(
