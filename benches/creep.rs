@@ -21,6 +21,14 @@ fn creep(c: &mut Criterion) {
     group.bench_function("closed_loop_30s_clipped_nsv", |b| {
         b.iter(|| black_box(simulate_on_track(&config, &track).unwrap()))
     });
+    // What `mrtrain compare` (without --records), `rig` and the sweeps run: the summary computed
+    // online, no record kept.
+    group.bench_function("closed_loop_30s_clipped_nsv_summary_only", |b| {
+        b.iter(|| {
+            let run = config.validated().unwrap();
+            black_box(run.simulate_streaming(run.build(&track).unwrap(), ()).unwrap().0)
+        })
+    });
     let model = LinearVehicle::new(&SimulationConfig::default(), LinearDampers::Hydraulic).unwrap();
     let speeds: Vec<f64> = (0..56).map(|i| (50.0 + 10.0 * i as f64) / 3.6).collect();
     group.bench_function("stability_56_speeds", |b| {

@@ -163,11 +163,13 @@ impl WheelsetContact {
             force[2][i] = c.f23 * xi_y - c.f33 * spin;
         }
         if let Some(inverse_limit) = self.inverse_friction_limit {
-            for i in 0..N {
+            let factor: [f64; N] = core::array::from_fn(|i| {
                 let (fx, fy) = (force[0][i], force[1][i]);
-                let s = shen_hedrick_elkins_factor((fx * fx + fy * fy).sqrt() * inverse_limit);
-                for component in &mut force {
-                    component[i] *= s;
+                shen_hedrick_elkins_factor((fx * fx + fy * fy).sqrt() * inverse_limit)
+            });
+            for component in &mut force {
+                for (value, s) in component.iter_mut().zip(factor) {
+                    *value *= s;
                 }
             }
         }

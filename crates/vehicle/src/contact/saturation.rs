@@ -13,9 +13,14 @@
 //! the creepages.
 
 /// The factor `s(u) = (1 − u/3 + u²/27)` for `u < 3`, `1/u` beyond (`u = |F_lin|/(μN)` ≥ 0).
+///
+/// Both branches are evaluated and one is selected (no jump), so that the plant's four wheelsets
+/// are saturated side by side in vector registers.
 #[inline(always)]
 pub fn shen_hedrick_elkins_factor(u: f64) -> f64 {
-    if u < 3.0 { 1.0 - u / 3.0 + u * u / 27.0 } else { 1.0 / u }
+    let below = 1.0 - u / 3.0 + u * u / 27.0;
+    let beyond = 1.0 / u;
+    if u < 3.0 { below } else { beyond }
 }
 
 #[cfg(test)]

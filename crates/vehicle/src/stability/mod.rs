@@ -17,6 +17,8 @@ mod vehicle;
 
 pub use critical::critical_speed;
 pub use jacobian::jacobian;
-pub use modes::{Mode, modes, spectral_abscissa};
+pub use modes::{
+    Mode, eigenvalues_least_damped_first, largest_real_part, modes, named_modes, spectral_abscissa,
+};
 pub use nonlinear::{KinkRun, nonlinear_critical_speed};
 pub use vehicle::{LinearDampers, LinearVehicle, MODE_NAMES, SpeedPoint, Sweep};

@@ -23,12 +23,31 @@ pub struct Mode {
 /// state length; the remaining components, velocities and internal states, are not named),
 /// sorted by damping ratio, least damped first.
 pub fn modes(a: &DMatrix<f64>, names: &[&'static str]) -> Vec<Mode> {
-    let eigenvalues = a.complex_eigenvalues();
+    let eigenvalues = eigenvalues_least_damped_first(a);
+    named_modes(a, &eigenvalues, names)
+}
+
+/// The eigenvalues of `a` with `Im λ ≥ 0` (one of each complex-conjugate pair, and the real
+/// ones), sorted by damping ratio `−Re λ / |λ|`, least damped first (the order of [`modes`]).
+pub fn eigenvalues_least_damped_first(a: &DMatrix<f64>) -> Vec<Complex<f64>> {
+    let mut eigenvalues: Vec<Complex<f64>> =
+        a.complex_eigenvalues().iter().copied().filter(|l| l.im >= 0.0).collect();
+    eigenvalues.sort_by(|x, y| damping_ratio(*x).total_cmp(&damping_ratio(*y)));
+    eigenvalues
+}
+
+/// The modes of `a` for some of its `eigenvalues` (in their order), named by `names` as in
+/// [`modes`]: one eigenvector (inverse iteration, a complex LU of `a`) per eigenvalue, so a
+/// caller that reports only the least-damped few pays for those few.
+pub fn named_modes(
+    a: &DMatrix<f64>,
+    eigenvalues: &[Complex<f64>],
+    names: &[&'static str],
+) -> Vec<Mode> {
     let n = a.nrows();
     let complex_a = a.map(|x| Complex::new(x, 0.0));
-    let mut modes: Vec<Mode> = eigenvalues
+    eigenvalues
         .iter()
-        .filter(|l| l.im >= 0.0)
         .map(|&lambda| {
             let vector = eigenvector(&complex_a, lambda, n);
             let magnitudes: Vec<f64> =
@@ -41,23 +60,31 @@ pub fn modes(a: &DMatrix<f64>, names: &[&'static str]) -> Vec<Mode> {
                 .filter(|&i| largest > 0.0 && magnitudes[i] >= 0.3 * largest)
                 .map(|i| names[i])
                 .collect();
-            let modulus = lambda.norm();
             Mode {
                 real: lambda.re,
                 imaginary: lambda.im,
                 frequency_hz: lambda.im / core::f64::consts::TAU,
-                damping_ratio: if modulus > 0.0 { -lambda.re / modulus } else { 0.0 },
+                damping_ratio: damping_ratio(lambda),
                 dominant,
             }
         })
-        .collect();
-    modes.sort_by(|x, y| x.damping_ratio.total_cmp(&y.damping_ratio));
-    modes
+        .collect()
+}
+
+/// `ζ = −Re λ / |λ|` (0 for λ = 0).
+fn damping_ratio(lambda: Complex<f64>) -> f64 {
+    let modulus = lambda.norm();
+    if modulus > 0.0 { -lambda.re / modulus } else { 0.0 }
 }
 
 /// The largest real part of the eigenvalues of `a`, 1/s.
 pub fn spectral_abscissa(a: &DMatrix<f64>) -> f64 {
-    a.complex_eigenvalues().iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max)
+    largest_real_part(a.complex_eigenvalues().as_slice())
+}
+
+/// The largest real part of `eigenvalues`, 1/s (−∞ for none).
+pub fn largest_real_part(eigenvalues: &[Complex<f64>]) -> f64 {
+    eigenvalues.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// The eigenvector of `a` for `lambda` by two steps of inverse iteration with a slightly shifted

@@ -326,3 +326,23 @@ fn ideal_viscous_law_equals_the_hydraulic_dampers() {
             .is_err()
     );
 }
+
+/// The sweep solves each grid speed once and reuses its eigenvalues: its modes, root locus and
+/// critical speed are those of the per-speed calls that solve afresh ([`LinearVehicle::modes`],
+/// [`LinearVehicle::critical_speed`]), bit for bit, with an unstable speed on the grid (the
+/// thesis vehicle hunts below 200 km/h) so the bisection runs between cached grid points.
+#[test]
+fn sweep_equals_the_per_speed_modes_and_the_critical_speed_search() {
+    let model = LinearVehicle::new(&SimulationConfig::default(), LinearDampers::Hydraulic).unwrap();
+    let speeds: Vec<f64> = (5..=25).map(|i| 10.0 * i as f64 / 3.6).collect();
+    let sweep = model.sweep(&speeds, 3).unwrap();
+    let critical = model.critical_speed(&speeds, 0.1 / 3.6).unwrap();
+    assert!(critical.is_some_and(|v| v > speeds[0] && v < speeds[speeds.len() - 1]));
+    assert_eq!(sweep.critical_speed_m_s, critical);
+    for (point, &speed) in sweep.points.iter().zip(&speeds) {
+        let modes = model.modes(speed).unwrap();
+        assert_eq!(point.least_damped, modes[..3]);
+        let locus: Vec<[f64; 2]> = modes.iter().map(|m| [m.real, m.imaginary]).collect();
+        assert_eq!(point.root_locus, locus);
+    }
+}

@@ -5,7 +5,10 @@ use mr_model::Coefficients;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use super::{Mode, critical_speed, jacobian, modes, spectral_abscissa};
+use super::{
+    Mode, critical_speed, eigenvalues_least_damped_first, jacobian, largest_real_part, modes,
+    named_modes, spectral_abscissa,
+};
 use crate::contact::WheelsetContact;
 use crate::lateral::{DOFS, LateralState, LateralVehicle, STATE_LEN, SecondaryLateralDampers, dof};
 use crate::simulation::vehicle_plant::{law_inputs, truck_of};
@@ -160,20 +163,30 @@ impl LinearVehicle {
     }
 
     /// Modes, root locus and critical speed over `speeds` (m/s, ascending; critical speed to
-    /// 0.1 km/h).
+    /// 0.1 km/h). Each speed's eigenvalues are computed once: they give its root locus, its
+    /// least-damped modes (eigenvectors only for those) and the sign the critical-speed search
+    /// tests at the grid speeds; only the bisection's speeds between two grid points are solved
+    /// again.
     pub fn sweep(&self, speeds: &[f64], least_damped: usize) -> Result<Sweep, SimulationError> {
         let mut points = Vec::with_capacity(speeds.len());
+        let mut abscissae = Vec::with_capacity(speeds.len());
         for &speed in speeds {
             let a = self.matrix(speed)?;
-            let all = modes(&a, &MODE_NAMES);
-            let root_locus = all.iter().map(|m| [m.real, m.imaginary]).collect();
+            let eigenvalues = eigenvalues_least_damped_first(&a);
+            abscissae.push(largest_real_part(&eigenvalues));
+            let shown = &eigenvalues[..least_damped.min(eigenvalues.len())];
             points.push(SpeedPoint {
                 speed_m_s: speed,
-                least_damped: all.into_iter().take(least_damped).collect(),
-                root_locus,
+                least_damped: named_modes(&a, shown, &MODE_NAMES),
+                root_locus: eigenvalues.iter().map(|l| [l.re, l.im]).collect(),
             });
         }
-        let critical_speed_m_s = self.critical_speed(speeds, 0.1 / 3.6)?;
+        let critical_speed_m_s = critical_speed(speeds, 0.1 / 3.6, |v| {
+            Ok::<_, SimulationError>(match speeds.iter().position(|&s| s == v) {
+                Some(k) => abscissae[k],
+                None => spectral_abscissa(&self.matrix(v)?),
+            })
+        })?;
         Ok(Sweep { points, critical_speed_m_s })
     }
 }
