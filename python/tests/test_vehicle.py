@@ -488,17 +488,20 @@ def test_the_sampled_track_drives_the_same_run() -> None:
         mrtrain.track(step=0.0)
 
 
-def _interrupt_after_half_a_second(call: str, setup: str = "") -> None:
+def _interrupt_soon_after_start(call: str, setup: str = "") -> None:
     """Runs `call` in a child interpreter (after `setup`, e.g. the imports the call would make),
-    sends SIGINT 0.5 s after it started and checks that it ended with KeyboardInterrupt within
+    sends SIGINT 0.2 s after it started and checks that it ended with KeyboardInterrupt within
     3 s (the run itself stops within a millisecond; the bound leaves room for the interpreter's
-    exit on a loaded host)."""
+    exit on a loaded host). The child installs Python's own SIGINT handler first: a shell that
+    starts the suite in the background (`nohup … &`) hands it SIGINT ignored, and Python then
+    keeps it ignored, which is not the Ctrl-C this test is about."""
     import signal
     import subprocess
     import sys
     import time
 
     script = (
+        "import signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
         f"import mrtrain\n{setup}\nprint('started', flush=True)\n{call}\n"
         "print('finished', flush=True)\n"
     )
@@ -507,7 +510,7 @@ def _interrupt_after_half_a_second(call: str, setup: str = "") -> None:
     )
     assert child.stdout is not None
     assert child.stdout.readline().strip() == "started"
-    time.sleep(0.5)
+    time.sleep(0.2)
     child.send_signal(signal.SIGINT)
     sent = time.monotonic()
     try:
@@ -515,13 +518,14 @@ def _interrupt_after_half_a_second(call: str, setup: str = "") -> None:
     finally:
         child.kill()
     assert time.monotonic() - sent < 3.0, f"{call} went on after Ctrl-C"
-    assert "KeyboardInterrupt" in stderr and "finished" not in stdout, stderr
+    assert "finished" not in stdout, f"{call} finished before the signal: make it longer"
+    assert "KeyboardInterrupt" in stderr, stderr
 
 
 def test_ctrl_c_interrupts_a_long_run_promptly() -> None:
-    """A 600 s run (about 20 s of work) stops promptly on SIGINT with KeyboardInterrupt (it used
-    to ignore Ctrl-C until the end of the run)."""
-    _interrupt_after_half_a_second("mrtrain.simulate_vehicle('clipped-nsv', duration_s=600.0)")
+    """A 600 s run (0.8–1 s of work on the fastest host seen, 20 s on the slowest) stops promptly
+    on SIGINT with KeyboardInterrupt (it used to ignore Ctrl-C until the end of the run)."""
+    _interrupt_soon_after_start("mrtrain.simulate_vehicle('clipped-nsv', duration_s=600.0)")
 
 
 def _has(module: str) -> bool:
@@ -539,26 +543,26 @@ NEEDS_PANDAS = pytest.mark.skipif(
     ("call", "setup"),
     [
         pytest.param(
-            "mrtrain.compare(['passive', 'clipped-nsv', 'nsf', 'skyhook'], duration_s=300.0)",
+            "mrtrain.compare(['passive', 'clipped-nsv', 'nsf', 'skyhook'], duration_s=600.0)",
             "import tqdm",
-            id="compare",  # four 300 s runs, about 40 s of work on two cores
+            id="compare",  # four 600 s runs, 1.6-80 s of work on two cores
         ),
         pytest.param(
-            "mrtrain.rig([250.0, 300.0], [0.0, 1.0], duration_s=300.0)",
+            "mrtrain.rig([250.0, 300.0], [0.0, 1.0], duration_s=600.0)",
             "import tqdm",
-            id="rig",  # four 300 s cells with the creep contact, about 12 s of work
+            id="rig",  # four 600 s cells with the creep contact
         ),
         pytest.param(
-            "mrtrain.sweep({'base': {'duration_s': 300.0}, 'grid': {'seeds': [1, 2, 3, 4]}})",
+            "mrtrain.sweep({'base': {'duration_s': 600.0}, 'grid': {'seeds': [1, 2, 3, 4]}})",
             "import pandas, tqdm",
             marks=NEEDS_PANDAS,
-            id="sweep",  # four 300 s runs
+            id="sweep",  # four 600 s runs
         ),
         pytest.param(
-            "mrtrain.tune('skyhook', seeds=[1, 2], duration_s=300.0)",
+            "mrtrain.tune('skyhook', seeds=[1, 2], duration_s=600.0)",
             "import pandas, tqdm",
             marks=NEEDS_PANDAS,
-            id="tune",  # the passive references alone are two 300 s runs
+            id="tune",  # the passive references alone are two 600 s runs
         ),
     ],
 )
@@ -568,4 +572,4 @@ def test_ctrl_c_interrupts_a_batch_promptly(call: str, setup: str) -> None:
     threads are told to stop (before, only compare's were; the others ran to their end). The
     imports the call makes are done before the clock starts, and the progress bars are on: the
     workers take the GIL for them while the calling thread polls for the signal."""
-    _interrupt_after_half_a_second(call, setup)
+    _interrupt_soon_after_start(call, setup)
