@@ -320,12 +320,38 @@ fn rig_log_holds_the_rows_of_its_csv() {
     let current = header.iter().position(|(n, _)| n == "current").unwrap();
     assert!(rows.iter().any(|r| r[current] > 0.1), "the law commands a current");
     for (law, freq, flag) in [("nsf", "0", "--freq"), ("active-nsv", "2", "--law")] {
-        let output = mrtrain(&["damper", "rig", "--law", law, "--freq", freq, "--amp", "0.01"]);
-        let stderr = String::from_utf8_lossy(&output.stderr);
-        assert_eq!(output.status.code(), Some(2), "{stderr}");
-        assert!(stderr.contains(flag) && stderr.lines().count() == 1, "{stderr}");
+        assert_refused_naming(
+            &["damper", "rig", "--law", law, "--freq", freq, "--amp", "0.01"],
+            flag,
+        );
     }
 }
+
+/// `mrtrain args` is refused as bad input (exit code 2) with one line of stderr containing
+/// `naming` (the flag, and the value where given).
+fn assert_refused_naming(args: &[&str], naming: &str) {
+    let output = mrtrain(args);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+    assert!(stderr.contains(naming) && stderr.lines().count() == 1, "{args:?}: {stderr}");
+}
+
+/// The stdout of `mrtrain args extra`, which must succeed.
+fn stdout_of(args: &[&str], extra: &[&str]) -> Vec<u8> {
+    let output = mrtrain(&[args, extra].concat());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    output.stdout
+}
+
+/// Column `k` of a CSV on stdout (the header skipped), as printed.
+fn csv_column(csv: &[u8], k: usize) -> Vec<String> {
+    let text = std::str::from_utf8(csv).unwrap();
+    text.lines().skip(1).map(|l| l.split(',').nth(k).unwrap().to_string()).collect()
+}
+
+/// The fingerprint of `damper rig --law clipped-nsv --freq 2 --amp 0.01` as it printed before
+/// it had sensor-noise or bias options (commit 9c749a5).
+const RIG_BEFORE_SENSOR_ERRORS: u64 = 0xc0b4_9ef6_1830_d9e1;
 
 /// FNV-1a (64 bit) of `bytes`: a fingerprint of a whole output.
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -341,65 +367,52 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 #[test]
 fn rig_sensor_noise_changes_the_run_and_no_noise_is_the_run_before_noise() {
     let args = ["damper", "rig", "--law", "clipped-nsv", "--freq", "2", "--amp", "0.01"];
-    let run = |extra: &[&str]| {
-        let output = mrtrain(&[&args[..], extra].concat());
-        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
-        output.stdout
-    };
+    let run = |extra: &[&str]| stdout_of(&args, extra);
     let quiet = run(&[]);
-    assert_eq!(fnv1a(&quiet), 0xc0b4_9ef6_1830_d9e1, "the output before noise options");
+    assert_eq!(fnv1a(&quiet), RIG_BEFORE_SENSOR_ERRORS, "the output before noise options");
     let zero = ["--noise-seed", "0", "--noise-displacement", "0", "--noise-force", "0"];
     assert_eq!(run(&zero), quiet);
-    let column = |csv: &[u8], k: usize| -> Vec<String> {
-        let text = String::from_utf8(csv.to_vec()).unwrap();
-        text.lines().skip(1).map(|l| l.split(',').nth(k).unwrap().to_string()).collect()
-    };
     for noise in [["--noise-force", "200"], ["--noise-displacement", "1e-4"]] {
         let noisy = run(&[&noise[..], &["--noise-seed", "7"]].concat());
-        assert_eq!(column(&noisy, 1), column(&quiet, 1), "{noise:?}: the true stroke");
-        let (currents, before) = (column(&noisy, 2), column(&quiet, 2));
+        assert_eq!(csv_column(&noisy, 1), csv_column(&quiet, 1), "{noise:?}: the true stroke");
+        let (currents, before) = (csv_column(&noisy, 2), csv_column(&quiet, 2));
         let changed = currents.iter().zip(&before).filter(|(a, b)| a != b).count();
         assert!(changed > before.len() / 2, "{noise:?}: {changed} currents changed");
         assert_eq!(run(&[&noise[..], &["--noise-seed", "7"]].concat()), noisy, "{noise:?}");
     }
     for flag in ["--noise-force", "--noise-displacement"] {
-        let output = mrtrain(&[&args[..], &[format!("{flag}=-1").as_str()]].concat());
-        let stderr = String::from_utf8_lossy(&output.stderr);
-        assert_eq!(output.status.code(), Some(2), "{stderr}");
-        assert!(stderr.contains(&format!("{flag} -1")) && stderr.lines().count() == 1, "{stderr}");
+        let negative = format!("{flag}=-1");
+        assert_refused_naming(&[&args[..], &[negative.as_str()]].concat(), &format!("{flag} -1"));
     }
 }
 
-/// `damper rig --bias-displacement M --bias-force F`: zero biases print what the rig printed
-/// before it had bias options (the fingerprint above); an LVDT bias `b` moves every desired force
-/// of NSF (`f = k x + f_c sign v`, k = −15 kN/m) by `k b` on the same true stroke, and a force
-/// bias changes the currents (the force sensor feeds the observer); a negative bias is a bias, a
-/// non-finite one is refused naming its flag.
+/// `damper rig --bias-displacement M --bias-force F`: zero biases print, byte for byte, what
+/// the rig printed before it had sensor-error options (the fingerprint of clipped NSV above); an
+/// LVDT bias `b` moves every desired force of NSF (`f = k x + f_c sign v`, k = −15 kN/m) by
+/// `k b` on the same true stroke, and a force bias changes the currents (the force sensor feeds
+/// the observer); a negative bias is a bias, a non-finite one is refused naming its flag.
 #[test]
 fn rig_sensor_bias_shifts_the_demand_and_zero_bias_is_the_run_before_bias() {
+    let zero = ["--bias-displacement", "0", "--bias-force", "0"];
+    let before = ["damper", "rig", "--law", "clipped-nsv", "--freq", "2", "--amp", "0.01"];
+    assert_eq!(fnv1a(&stdout_of(&before, &zero)), RIG_BEFORE_SENSOR_ERRORS);
     let args = ["damper", "rig", "--law", "nsf", "--freq", "2", "--amp", "0.01"];
-    let run = |extra: &[&str]| {
-        let output = mrtrain(&[&args[..], extra].concat());
-        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
-        String::from_utf8(output.stdout).unwrap()
-    };
-    let column = |csv: &str, k: usize| -> Vec<f64> {
-        csv.lines().skip(1).map(|l| l.split(',').nth(k).unwrap().parse().unwrap()).collect()
+    let run = |extra: &[&str]| stdout_of(&args, extra);
+    let numbers = |csv: &[u8], k: usize| -> Vec<f64> {
+        csv_column(csv, k).iter().map(|v| v.parse().unwrap()).collect()
     };
     let quiet = run(&[]);
-    assert_eq!(run(&["--bias-displacement", "0", "--bias-force", "0"]), quiet);
+    assert_eq!(run(&zero), quiet);
     let biased = run(&["--bias-displacement", "-0.002"]);
-    assert_eq!(column(&biased, 1), column(&quiet, 1), "the true stroke");
+    assert_eq!(csv_column(&biased, 1), csv_column(&quiet, 1), "the true stroke");
     let shift: Vec<f64> =
-        column(&biased, 3).iter().zip(column(&quiet, 3)).map(|(b, q)| b - q).collect();
+        numbers(&biased, 3).iter().zip(numbers(&quiet, 3)).map(|(b, q)| b - q).collect();
     assert!(shift.iter().all(|s| (s - 30.0).abs() < 1e-6), "k b = 30 N: {:?}", &shift[..4]);
     let forced = run(&["--bias-force", "300"]);
-    let changed = column(&forced, 2).iter().zip(column(&quiet, 2)).filter(|(a, b)| *a != b).count();
+    let (currents, unforced) = (csv_column(&forced, 2), csv_column(&quiet, 2));
+    let changed = currents.iter().zip(&unforced).filter(|(a, b)| a != b).count();
     assert!(changed > 100, "{changed} currents changed");
     for (flag, value) in [("--bias-force", "nan"), ("--bias-displacement", "inf")] {
-        let output = mrtrain(&[&args[..], &[flag, value]].concat());
-        let stderr = String::from_utf8_lossy(&output.stderr);
-        assert_eq!(output.status.code(), Some(2), "{stderr}");
-        assert!(stderr.contains(flag) && stderr.lines().count() == 1, "{stderr}");
+        assert_refused_naming(&[&args[..], &[flag, value]].concat(), flag);
     }
 }

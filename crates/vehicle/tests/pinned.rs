@@ -64,8 +64,8 @@ fn every_vehicle_preset_gives_its_pinned_csv_and_summary() {
 }
 
 /// A clipped-NSV run with sensor noise on every signal: the noise draws are pinned too. A zero
-/// bias given on every signal (per damper and for all) adds `+0.0` to each noisy sample and
-/// leaves the run as pinned.
+/// bias given on every signal (per damper and for all, +0.0 and −0.0) leaves the run as pinned:
+/// the loop adds no bias that is 0 (not even `+0.0`, which would turn a −0.0 sample into +0.0).
 #[test]
 fn noisy_sensors_give_the_pinned_csv() {
     let zero_bias = SensorBias {

@@ -71,7 +71,7 @@ impl DesignDofs {
 
     /// The design's order (states): twice the number of kept DOFs.
     pub fn order(&self) -> usize {
-        2 * self.dofs().len()
+        2 * self.kept.iter().filter(|&&kept| kept).count()
     }
 
     /// The indices of the kept states among the [`LQG_STATES`] full-order ones (positions, then

@@ -36,7 +36,7 @@ pub enum Actuation<C> {
         /// The damper model in the plant (may differ from the controller's own VEP copy: a
         /// Bouc–Wen plant measures the controller's robustness to model error).
         damper: DamperModel<f64>,
-        /// Sensor noise added at the control instants.
+        /// Sensor noise added at the control instants (validated when the loop runs).
         noise: SensorNoise,
         /// Constant sensor bias added at the control instants (validated for the plant's `N`
         /// dampers when the loop runs).
@@ -108,6 +108,20 @@ fn signals_mut(signals: &mut DamperSignals<f64>) -> [&mut Option<f64>; 6] {
     ]
 }
 
+/// The six signals' values of a damper from the five sensor fields of [`SensorNoise`] and
+/// [`SensorBias`], in the [`signals_mut`] order: one velocity value serves both velocity
+/// sensors (body and bogie).
+#[inline(always)]
+pub(super) fn per_signal<T: Copy>(
+    displacement: T,
+    force: T,
+    velocity: T,
+    acceleration: T,
+    bogie_acceleration: T,
+) -> [T; 6] {
+    [displacement, force, velocity, acceleration, velocity, bogie_acceleration]
+}
+
 /// What the sensors add to the true signals of `N` dampers: seeded Gaussian noise (Box–Muller;
 /// nothing drawn where a deviation is 0) and a constant bias per damper and signal.
 struct SensorErrors<const N: usize> {
@@ -121,17 +135,18 @@ struct SensorErrors<const N: usize> {
 }
 
 impl<const N: usize> SensorErrors<N> {
-    /// The errors of `noise` and `bias`; `bias` is checked for `N` dampers.
+    /// The errors of `noise` and `bias`, both checked here (the bias for `N` dampers): every
+    /// plant's loop takes them through this one check.
     fn new(noise: SensorNoise, bias: &SensorBias) -> Result<Self, SimulationError> {
+        noise.validate()?;
         bias.validate(N)?;
-        let deviation = [
+        let deviation = per_signal(
             noise.displacement_m,
             noise.force_n,
             noise.velocity_m_s,
             noise.acceleration_m_s2,
-            noise.velocity_m_s,
             noise.bogie_acceleration_m_s2,
-        ];
+        );
         let silent = deviation.iter().all(|&d| d == 0.0) && bias.is_zero();
         Ok(Self {
             rng: ChaCha8Rng::seed_from_u64(noise.seed),

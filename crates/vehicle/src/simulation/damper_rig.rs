@@ -285,8 +285,6 @@ pub fn run_damper_rig<C: DamperController<1>>(
     controller: C,
 ) -> Result<RigRecord, SimulationError> {
     signals.validate()?;
-    noise.validate()?;
-    bias.validate(1)?;
     damper.validate().map_err(SimulationError::Damper)?;
     if !(dt.is_finite() && dt > 0.0) {
         return Err(SimulationError::invalid("dt", dt, "finite and > 0 s"));

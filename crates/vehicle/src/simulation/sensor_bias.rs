@@ -8,6 +8,7 @@ use serde::de::{self, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::SimulationError;
+use super::closed_loop::per_signal;
 
 /// The bias of one signal, in the signal's unit: the same on every damper (a number in TOML/JSON,
 /// the default 0), or one per damper in frame order (a list: ll, lr, tl, tr on the 15-DOF
@@ -163,17 +164,15 @@ impl SensorBias {
     }
 
     /// The bias of each of the six signals of damper `d`, in the order of
-    /// `closed_loop::signals_mut` (displacement, force, body velocity, body acceleration, bogie
-    /// velocity, bogie acceleration; the velocity bias on both velocities).
+    /// [`per_signal`] (the velocity bias on both velocities).
     pub(crate) fn of_damper(&self, d: usize) -> [f64; 6] {
-        [
+        per_signal(
             self.displacement_m.of(d),
             self.force_n.of(d),
             self.velocity_m_s.of(d),
             self.acceleration_m_s2.of(d),
-            self.velocity_m_s.of(d),
             self.bogie_acceleration_m_s2.of(d),
-        ]
+        )
     }
 }
 
