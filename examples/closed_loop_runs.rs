@@ -1,7 +1,9 @@
 //! Runs `mrtrain compare`'s 30 s closed loop (CRH3, 300 km/h, German low-interference track,
 //! seed 1) `RUNS` times for one suspension and wheel–rail contact:
-//! `closed_loop_runs [SUSPENSION] [RUNS] [CONTACT]` (defaults `clipped-nsv`, 1, `thesis-spring`;
-//! `creep` is the default creep contact of `benches/creep.rs`). The track is generated once, outside the runs, as in
+//! `closed_loop_runs [SUSPENSION] [RUNS] [CONTACT] [OUTPUT]` (defaults `clipped-nsv`, 1,
+//! `thesis-spring`, `record`; `creep` is the default creep contact of `benches/creep.rs`; OUTPUT
+//! `summary-only` computes the summary online and keeps no record, as `mrtrain compare` without
+//! `--records` does). The track is generated once, outside the runs, as in
 //! `benches/closed_loop.rs`. Used by `scripts/callgrind-closed-loop.sh` to count instructions per
 //! run (the difference between 2 runs and 1, so start-up and track generation cancel); prints the
 //! wall time per run, which on a shared VM is only indicative (criterion has the figures).
@@ -9,7 +11,17 @@
 use std::hint::black_box;
 use std::process::ExitCode;
 use vehicle::contact::ContactModel;
-use vehicle::simulation::{SimulationConfig, Suspension, simulate_on_track, track_for};
+use vehicle::simulation::{
+    SimulationConfig, SimulationError, Suspension, simulate_on_track, track_for,
+};
+use vehicle::track::Track;
+
+/// One run with the summary computed online and no record kept.
+fn summary_only(config: &SimulationConfig, track: &Track) -> Result<(), SimulationError> {
+    let run = config.validated()?;
+    black_box(run.simulate_streaming(run.build(track)?, ())?);
+    Ok(())
+}
 
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
@@ -34,6 +46,14 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    let keep_record = match args.next().as_deref() {
+        None | Some("record") => true,
+        Some("summary-only") => false,
+        Some(other) => {
+            eprintln!("closed_loop_runs: OUTPUT `{other}` is neither `record` nor `summary-only`");
+            return ExitCode::from(2);
+        }
+    };
     let config = SimulationConfig { suspension, contact, ..SimulationConfig::default() };
     let track = match track_for(&config) {
         Ok(track) => track,
@@ -44,7 +64,12 @@ fn main() -> ExitCode {
     };
     let start = std::time::Instant::now();
     for _ in 0..runs {
-        if let Err(e) = simulate_on_track(black_box(&config), &track) {
+        let run = if keep_record {
+            simulate_on_track(black_box(&config), &track).map(|_| ())
+        } else {
+            summary_only(black_box(&config), &track)
+        };
+        if let Err(e) = run {
             eprintln!("closed_loop_runs: {e}");
             return ExitCode::FAILURE;
         }

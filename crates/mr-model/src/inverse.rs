@@ -159,6 +159,10 @@ pub struct CurrentCommand<T> {
 /// assert!(command.range.contains(command.force));
 /// # Ok::<(), mr_model::StepError>(())
 /// ```
+// Inlined into the controller's force tracking, where it is called once per computed damper
+// and tick: left to LLVM, one closed loop inlined it and another did not (a call and its
+// register saves for each of ~60 000 calls per 30 s run).
+#[inline(always)]
 pub fn current_for_force<T: Real>(
     params: &VepParams<T>,
     internal_velocity: T,

@@ -5,83 +5,117 @@ use rustfft::{FftPlanner, num_complex::Complex};
 /// Root mean square `sqrt(Σ x² / n)`; 0 for an empty signal.
 pub fn rms(x: &[f64]) -> f64 {
     let mut squares = OnlineSum::default();
-    squares.extend(x, |v| v * v);
-    squares.mean().sqrt()
+    let one_column = squares.extend([x], |_, v| v * v);
+    debug_assert!(one_column.is_ok(), "one column has one length");
+    squares.mean(0).sqrt()
 }
 
 /// Arithmetic mean `Σ x / n`; 0 for an empty signal.
 pub fn mean(x: &[f64]) -> f64 {
     let mut sum = OnlineSum::default();
-    sum.extend(x, |v| v);
-    sum.mean()
+    let one_column = sum.extend([x], |_, v| v);
+    debug_assert!(one_column.is_ok(), "one column has one length");
+    sum.mean(0)
 }
 
-/// `Σ x_i` of a stream, in four interleaved partial sums (`x_i` goes to sum `i mod 4`; a last
-/// incomplete group of up to three values is added on its own): four independent additions per
-/// value instead of one chain (a running sum over a 30 s record is latency-bound), and a smaller
-/// rounding error than one running sum. Values arrive one at a time, so statistics of a run are
-/// computed as it runs, in constant memory.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct OnlineSum {
-    partial: [f64; 4],
-    /// The values of the group not yet added to `partial`.
-    pending: [f64; 4],
+/// `Σ x_i` of `M` streams that advance together (one value of each per sample), each in four
+/// interleaved partial sums (`x_i` goes to sum `i mod 4`; a last incomplete group of up to three
+/// values is added on its own): four independent additions per value instead of one chain (a
+/// running sum over a 30 s record is latency-bound), and a smaller rounding error than one
+/// running sum. Values arrive one sample at a time, so statistics of a run are computed as it
+/// runs, in constant memory; the streams share one count, so a sample of `M` values costs one
+/// group check, not `M`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OnlineSums<const M: usize> {
+    /// `partial[k][m]`: partial sum `k` of stream `m`.
+    partial: [[f64; M]; 4],
+    /// The samples of the group not yet added to `partial`.
+    pending: [[f64; M]; 4],
     count: usize,
 }
 
-impl OnlineSum {
-    /// Adds one value.
+/// One stream's [`OnlineSums`].
+pub type OnlineSum = OnlineSums<1>;
+
+impl<const M: usize> Default for OnlineSums<M> {
+    fn default() -> Self {
+        Self { partial: [[0.0; M]; 4], pending: [[0.0; M]; 4], count: 0 }
+    }
+}
+
+impl<const M: usize> OnlineSums<M> {
+    /// Adds one sample: a value of each stream.
     #[inline(always)]
-    pub fn push(&mut self, value: f64) {
+    pub fn push(&mut self, values: [f64; M]) {
         let slot = self.count % 4;
-        self.pending[slot] = value;
+        self.pending[slot] = values;
         self.count += 1;
         if slot == 3 {
-            for (p, v) in self.partial.iter_mut().zip(self.pending) {
-                *p += v;
+            for (partial, pending) in self.partial.iter_mut().zip(&self.pending) {
+                for (p, v) in partial.iter_mut().zip(pending) {
+                    *p += v;
+                }
             }
         }
     }
 
-    /// Adds `term(x)` of every value of a slice: the same sum as [`OnlineSum::push`] of each, with
-    /// whole groups of four added straight into the partial sums.
-    #[inline]
-    pub fn extend(&mut self, values: &[f64], term: impl Fn(f64) -> f64) {
-        let mut values = values;
-        while !self.count.is_multiple_of(4) {
-            let Some((&first, rest)) = values.split_first() else { return };
-            self.push(term(first));
-            values = rest;
-        }
-        let groups = values.chunks_exact(4);
-        let tail = groups.remainder();
-        for group in groups {
-            for (p, &v) in self.partial.iter_mut().zip(group) {
-                *p += term(v);
-            }
-        }
-        self.count += values.len() - tail.len();
-        for &v in tail {
-            self.push(term(v));
-        }
+    /// The sum of stream `m` so far.
+    pub fn sum(&self, m: usize) -> f64 {
+        let tail: f64 = self.pending[..self.count % 4].iter().map(|sample| sample[m]).sum();
+        let p = |k: usize| self.partial[k][m];
+        (p(0) + p(1)) + (p(2) + p(3)) + tail
     }
 
-    /// The sum so far.
-    pub fn sum(&self) -> f64 {
-        let tail: f64 = self.pending[..self.count % 4].iter().sum();
-        (self.partial[0] + self.partial[1]) + (self.partial[2] + self.partial[3]) + tail
-    }
-
-    /// How many values were added.
+    /// How many samples were added.
     pub fn count(&self) -> usize {
         self.count
     }
 
-    /// The sum over the count; 0 before any value.
-    pub fn mean(&self) -> f64 {
-        if self.count == 0 { 0.0 } else { self.sum() / self.count as f64 }
+    /// The sum of stream `m` over the count; 0 before any sample.
+    pub fn mean(&self, m: usize) -> f64 {
+        if self.count == 0 { 0.0 } else { self.sum(m) / self.count as f64 }
     }
 }
+
+impl<const M: usize> OnlineSums<M> {
+    /// Adds the samples of `M` columns of one length, stream `m` taking `term(m, x)` of each value
+    /// `x` of column `m`: the same sums as [`OnlineSums::push`] of each sample, with the whole
+    /// groups of four of each column added straight into its partial sums. Fails, adding
+    /// nothing, when the columns' lengths differ.
+    #[inline]
+    pub fn extend(
+        &mut self,
+        columns: [&[f64]; M],
+        term: impl Fn(usize, f64) -> f64,
+    ) -> Result<(), ColumnLengths> {
+        let len = columns.first().map_or(0, |c| c.len());
+        if columns.iter().any(|c| c.len() != len) {
+            return Err(ColumnLengths);
+        }
+        let sample = |n: usize| core::array::from_fn(|m| term(m, columns[m][n]));
+        let lead = ((4 - self.count % 4) % 4).min(len);
+        for n in 0..lead {
+            self.push(sample(n));
+        }
+        let groups = (len - lead) / 4;
+        for (m, column) in columns.iter().enumerate() {
+            for group in column[lead..lead + 4 * groups].chunks_exact(4) {
+                for (partial, &x) in self.partial.iter_mut().zip(group) {
+                    partial[m] += term(m, x);
+                }
+            }
+        }
+        self.count += 4 * groups;
+        for n in lead + 4 * groups..len {
+            self.push(sample(n));
+        }
+        Ok(())
+    }
+}
+
+/// [`OnlineSums::extend`] was handed columns of different lengths.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ColumnLengths;
 
 /// Largest absolute value; 0 for an empty signal.
 pub fn max_abs(x: &[f64]) -> f64 {
@@ -147,14 +181,28 @@ mod tests {
             let tail: f64 = v[4 * groups..].iter().sum();
             let reference = (partial[0] + partial[1]) + (partial[2] + partial[3]) + tail;
             let mut online = OnlineSum::default();
-            v.iter().for_each(|&value| online.push(value));
-            assert_eq!(online.sum().to_bits(), reference.to_bits(), "length {len}");
+            v.iter().for_each(|&value| online.push([value]));
+            assert_eq!(online.sum(0).to_bits(), reference.to_bits(), "length {len}");
+            // Beside other streams: each stream's sum is its own.
+            let mut three = OnlineSums::<3>::default();
+            v.iter().for_each(|&value| three.push([-1.0, value, 1e300]));
+            assert_eq!(three.sum(1).to_bits(), reference.to_bits(), "length {len}, beside others");
+            assert_eq!((three.sum(0), three.count()), (-(len as f64), len));
+            // Columns of different lengths are refused, and nothing is added.
+            assert_eq!(three.extend([v, v, &x], |_, x| x), Err(ColumnLengths));
+            assert_eq!(three.count(), len);
             // The same from slices, split anywhere.
             for split in 0..=len {
-                let mut pieces = OnlineSum::default();
-                pieces.extend(&v[..split], |x| x);
-                pieces.extend(&v[split..], |x| x);
-                assert_eq!(pieces.sum().to_bits(), reference.to_bits(), "{len} split at {split}");
+                let mut pieces = OnlineSums::<2>::default();
+                pieces
+                    .extend([&v[..split], &v[..split]], |m, x| if m == 0 { x } else { -x })
+                    .unwrap();
+                pieces
+                    .extend([&v[split..], &v[split..]], |m, x| if m == 0 { x } else { -x })
+                    .unwrap();
+                assert_eq!(pieces.sum(0).to_bits(), reference.to_bits(), "{len} split at {split}");
+                assert_eq!(pieces.sum(1), -reference, "{len}, negated");
+                assert_eq!(pieces.count(), len);
             }
         }
     }

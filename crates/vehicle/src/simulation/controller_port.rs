@@ -23,7 +23,11 @@ pub trait DamperController<const N: usize> {
 }
 
 impl<const N: usize> DamperController<N> for Controller<f64, N> {
-    #[inline]
+    // One out-of-line tick for every closed loop: inlined, each loop (record kept or summary
+    // only, each contact) got its own copy of the ~2000-instruction tick, and the copy inside the
+    // summary-only loop came out 5 M instructions per 30 s run dearer (callgrind,
+    // scripts/callgrind-closed-loop.sh); the call costs 30 000 calls of a few instructions.
+    #[inline(never)]
     fn tick(&mut self, frame: &Frame<f64, N>) -> Result<[DamperCurrent; N], SimulationError> {
         Ok(Controller::tick(self, frame).map(|c| DamperCurrent {
             current: c.current,

@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::Record;
 use super::record::{RowSink, WIDTH, offset};
 use crate::lateral::dof;
-use crate::signal::{OnlineSum, max_abs};
+use crate::signal::{OnlineSums, max_abs};
 
 /// Ride comfort at one floor point (lateral): UIC 513 / EN 12299 lateral part and Sperling.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -99,19 +99,34 @@ pub struct Summary {
 /// whole series) — 48 bytes per step instead of the record's 424.
 #[derive(Clone, Debug, Default)]
 pub struct SummaryRows {
-    /// Σ x² of the car-body lateral, yaw and roll accelerations.
-    body_squares: [OnlineSum; 3],
+    /// The running sums, in the order of [`moment`]: squares of the car-body lateral, yaw and
+    /// roll accelerations, the truck lateral and yaw accelerations, the floor accelerations and
+    /// the damper forces, then the damper currents themselves.
+    moments: OnlineSums<{ moment::COUNT }>,
     /// Largest |ÿ_c|.
     body_lateral_max: f64,
-    truck_lateral_squares: [OnlineSum; 2],
-    truck_yaw_squares: [OnlineSum; 2],
-    floor_squares: [OnlineSum; 2],
-    damper_force_squares: [OnlineSum; 4],
-    damper_current: [OnlineSum; 4],
     /// The floor accelerations and the truck lateral and yaw accelerations, whole.
     floor: [Vec<f64>; 2],
     truck_lateral_series: [Vec<f64>; 2],
     truck_yaw_series: [Vec<f64>; 2],
+}
+
+/// Where each running sum of [`SummaryRows`] is.
+mod moment {
+    /// Σ ÿ_c², Σ φ̈_c², Σ θ̈_c².
+    pub const BODY: usize = 0;
+    /// Σ ÿ_t² of the two trucks.
+    pub const TRUCK_LATERAL: usize = 3;
+    /// Σ φ̈_t² of the two trucks.
+    pub const TRUCK_YAW: usize = 5;
+    /// Σ of the squared floor accelerations.
+    pub const FLOOR: usize = 7;
+    /// Σ of the squared damper forces (ll, lr, tl, tr).
+    pub const DAMPER_FORCE: usize = 9;
+    /// Σ of the damper currents (ll, lr, tl, tr).
+    pub const DAMPER_CURRENT: usize = 13;
+    /// How many sums there are.
+    pub const COUNT: usize = 17;
 }
 
 impl SummaryRows {
@@ -174,17 +189,18 @@ impl SummaryRows {
             }
             [Err(e), _] | [_, Err(e)] => (None, Some(e.to_string())),
         };
-        let rms = |squares: &OnlineSum| squares.mean().sqrt();
+        let m = &self.moments;
+        let rms = |sum: usize| m.mean(sum).sqrt();
         Summary {
-            body_lateral_rms: rms(&self.body_squares[0]),
-            body_yaw_rms: rms(&self.body_squares[1]),
-            body_roll_rms: rms(&self.body_squares[2]),
+            body_lateral_rms: rms(moment::BODY),
+            body_yaw_rms: rms(moment::BODY + 1),
+            body_roll_rms: rms(moment::BODY + 2),
             body_lateral_max: self.body_lateral_max,
-            truck_lateral_rms: self.truck_lateral_squares.each_ref().map(rms),
-            truck_yaw_rms: self.truck_yaw_squares.each_ref().map(rms),
-            floor_lateral_rms: self.floor_squares.each_ref().map(rms),
-            damper_force_rms: self.damper_force_squares.each_ref().map(rms),
-            damper_current_mean: self.damper_current.map(|m| m.mean()),
+            truck_lateral_rms: core::array::from_fn(|i| rms(moment::TRUCK_LATERAL + i)),
+            truck_yaw_rms: core::array::from_fn(|i| rms(moment::TRUCK_YAW + i)),
+            floor_lateral_rms: core::array::from_fn(|i| rms(moment::FLOOR + i)),
+            damper_force_rms: core::array::from_fn(|i| rms(moment::DAMPER_FORCE + i)),
+            damper_current_mean: core::array::from_fn(|d| m.mean(moment::DAMPER_CURRENT + d)),
             clipped_fraction,
             floor_comfort,
             comfort_note,
@@ -195,11 +211,11 @@ impl SummaryRows {
 }
 
 impl SummaryRows {
-    /// Adds one sample of each summarised signal: the car-body lateral, yaw, roll accelerations,
-    /// truck lateral and yaw accelerations, floor accelerations, damper forces and currents.
+    /// Adds one sample of each signal summarised by its moments: the car-body lateral, yaw, roll
+    /// accelerations, truck lateral and yaw accelerations, floor accelerations, damper forces and
+    /// currents.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn push_sample(
+    fn push_moments(
         &mut self,
         body: [f64; 3],
         truck_lateral: [f64; 2],
@@ -208,45 +224,64 @@ impl SummaryRows {
         force: [f64; 4],
         current: [f64; 4],
     ) {
-        for (sum, a) in self.body_squares.iter_mut().zip(body) {
-            sum.push(a * a);
-        }
+        let square = |x: f64| x * x;
+        self.moments.push([
+            square(body[0]),
+            square(body[1]),
+            square(body[2]),
+            square(truck_lateral[0]),
+            square(truck_lateral[1]),
+            square(truck_yaw[0]),
+            square(truck_yaw[1]),
+            square(floor[0]),
+            square(floor[1]),
+            square(force[0]),
+            square(force[1]),
+            square(force[2]),
+            square(force[3]),
+            current[0],
+            current[1],
+            current[2],
+            current[3],
+        ]);
         self.body_lateral_max = self.body_lateral_max.max(body[0].abs());
+    }
+
+    /// Appends one sample of the series kept whole: the truck lateral and yaw accelerations and
+    /// the floor accelerations.
+    #[inline(always)]
+    fn push_series(&mut self, truck_lateral: [f64; 2], truck_yaw: [f64; 2], floor: [f64; 2]) {
         for t in 0..2 {
-            self.truck_lateral_squares[t].push(truck_lateral[t] * truck_lateral[t]);
-            self.truck_yaw_squares[t].push(truck_yaw[t] * truck_yaw[t]);
-            self.floor_squares[t].push(floor[t] * floor[t]);
             self.floor[t].push(floor[t]);
             self.truck_lateral_series[t].push(truck_lateral[t]);
             self.truck_yaw_series[t].push(truck_yaw[t]);
-        }
-        for d in 0..4 {
-            self.damper_force_squares[d].push(force[d] * force[d]);
-            self.damper_current[d].push(current[d]);
         }
     }
 }
 
 impl RowSink for SummaryRows {
-    #[inline]
+    #[inline(always)]
     fn push(&mut self, row: &[f64; WIDTH]) {
         let a = |i: usize| row[offset::ACCELERATION + i];
-        self.push_sample(
+        let (truck_lateral, truck_yaw) = (dof::TRUCK_LATERAL.map(a), dof::TRUCK_YAW.map(a));
+        let floor = [row[offset::FLOOR], row[offset::FLOOR + 1]];
+        self.push_moments(
             [a(dof::BODY_LATERAL), a(dof::BODY_YAW), a(dof::BODY_ROLL)],
-            dof::TRUCK_LATERAL.map(a),
-            dof::TRUCK_YAW.map(a),
-            [row[offset::FLOOR], row[offset::FLOOR + 1]],
+            truck_lateral,
+            truck_yaw,
+            floor,
             core::array::from_fn(|d| row[offset::DAMPER + 5 * d + 2]),
             core::array::from_fn(|d| row[offset::DAMPER + 5 * d + 3]),
         );
+        self.push_series(truck_lateral, truck_yaw, floor);
     }
 }
 
 impl Summary {
     /// Statistics of `record` sampled every `dt` seconds, of a vehicle running at `speed_m_s`
     /// (m/s) whose bogies weigh `bogie_mass_kg` (kg) each and have the half wheelbase
-    /// `half_wheelbase_m` (m) (the same as [`SummaryRows`] fed the record's rows as the run made
-    /// them).
+    /// `half_wheelbase_m` (m): the same as [`SummaryRows`] fed the record's rows as the run made
+    /// them.
     pub fn of(
         record: &Record,
         dt: f64,
@@ -256,28 +291,40 @@ impl Summary {
         half_wheelbase_m: f64,
     ) -> Self {
         let a = |i| record.acceleration(i);
-        let squares = |x: &[f64]| {
-            let mut sum = OnlineSum::default();
-            sum.extend(x, |v| v * v);
-            sum
-        };
-        let mean = |x: &[f64]| {
-            let mut sum = OnlineSum::default();
-            sum.extend(x, |v| v);
-            sum
-        };
-        let floor = [record.floor_acceleration(0), record.floor_acceleration(1)];
+        let truck_lateral = dof::TRUCK_LATERAL.map(a);
+        let truck_yaw = dof::TRUCK_YAW.map(a);
+        let floor = [0, 1].map(|t| record.floor_acceleration(t));
+        let force = |d| record.damper(d, 2);
+        let current = |d| record.damper(d, 3);
+        let mut moments = OnlineSums::default();
+        let columns = [
+            a(dof::BODY_LATERAL),
+            a(dof::BODY_YAW),
+            a(dof::BODY_ROLL),
+            truck_lateral[0],
+            truck_lateral[1],
+            truck_yaw[0],
+            truck_yaw[1],
+            floor[0],
+            floor[1],
+            force(0),
+            force(1),
+            force(2),
+            force(3),
+            current(0),
+            current(1),
+            current(2),
+            current(3),
+        ];
+        let one_length =
+            moments.extend(columns, |m, x| if m < moment::DAMPER_CURRENT { x * x } else { x });
+        debug_assert!(one_length.is_ok(), "a record's columns have one length");
         let rows = SummaryRows {
-            body_squares: [dof::BODY_LATERAL, dof::BODY_YAW, dof::BODY_ROLL].map(|i| squares(a(i))),
+            moments,
             body_lateral_max: max_abs(a(dof::BODY_LATERAL)),
-            truck_lateral_squares: dof::TRUCK_LATERAL.map(|i| squares(a(i))),
-            truck_yaw_squares: dof::TRUCK_YAW.map(|i| squares(a(i))),
-            floor_squares: floor.map(squares),
-            damper_force_squares: core::array::from_fn(|d| squares(record.damper(d, 2))),
-            damper_current: core::array::from_fn(|d| mean(record.damper(d, 3))),
             floor: floor.map(<[f64]>::to_vec),
-            truck_lateral_series: dof::TRUCK_LATERAL.map(|i| a(i).to_vec()),
-            truck_yaw_series: dof::TRUCK_YAW.map(|i| a(i).to_vec()),
+            truck_lateral_series: truck_lateral.map(<[f64]>::to_vec),
+            truck_yaw_series: truck_yaw.map(<[f64]>::to_vec),
         };
         rows.finish(dt, clipped_fraction, speed_m_s, bogie_mass_kg, half_wheelbase_m)
     }
