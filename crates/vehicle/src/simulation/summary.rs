@@ -111,6 +111,30 @@ pub struct SummaryRows {
     truck_yaw_series: [Vec<f64>; 2],
 }
 
+/// The summarised signals (samples or whole columns) in the order of the running sums of
+/// [`SummaryRows`] ([`moment`]).
+#[inline(always)]
+fn in_moment_order<T: Copy>(
+    body: [T; 3],
+    truck_lateral: [T; 2],
+    truck_yaw: [T; 2],
+    floor: [T; 2],
+    force: [T; 4],
+    current: [T; 4],
+) -> [T; moment::COUNT] {
+    let [b0, b1, b2] = body;
+    let ([tl0, tl1], [ty0, ty1], [f0, f1]) = (truck_lateral, truck_yaw, floor);
+    let ([d0, d1, d2, d3], [c0, c1, c2, c3]) = (force, current);
+    [b0, b1, b2, tl0, tl1, ty0, ty1, f0, f1, d0, d1, d2, d3, c0, c1, c2, c3]
+}
+
+/// What running sum `m` adds of a sample `x`: its square (for an RMS), the currents themselves
+/// (for their mean).
+#[inline(always)]
+fn moment_term(m: usize, x: f64) -> f64 {
+    if m < moment::DAMPER_CURRENT { x * x } else { x }
+}
+
 /// Where each running sum of [`SummaryRows`] is.
 mod moment {
     /// Σ ÿ_c², Σ φ̈_c², Σ θ̈_c².
@@ -224,26 +248,8 @@ impl SummaryRows {
         force: [f64; 4],
         current: [f64; 4],
     ) {
-        let square = |x: f64| x * x;
-        self.moments.push([
-            square(body[0]),
-            square(body[1]),
-            square(body[2]),
-            square(truck_lateral[0]),
-            square(truck_lateral[1]),
-            square(truck_yaw[0]),
-            square(truck_yaw[1]),
-            square(floor[0]),
-            square(floor[1]),
-            square(force[0]),
-            square(force[1]),
-            square(force[2]),
-            square(force[3]),
-            current[0],
-            current[1],
-            current[2],
-            current[3],
-        ]);
+        let values = in_moment_order(body, truck_lateral, truck_yaw, floor, force, current);
+        self.moments.push(core::array::from_fn(|m| moment_term(m, values[m])));
         self.body_lateral_max = self.body_lateral_max.max(body[0].abs());
     }
 
@@ -294,30 +300,12 @@ impl Summary {
         let truck_lateral = dof::TRUCK_LATERAL.map(a);
         let truck_yaw = dof::TRUCK_YAW.map(a);
         let floor = [0, 1].map(|t| record.floor_acceleration(t));
-        let force = |d| record.damper(d, 2);
-        let current = |d| record.damper(d, 3);
+        let force = core::array::from_fn(|d| record.damper(d, 2));
+        let current = core::array::from_fn(|d| record.damper(d, 3));
+        let body = [dof::BODY_LATERAL, dof::BODY_YAW, dof::BODY_ROLL].map(a);
+        let columns = in_moment_order(body, truck_lateral, truck_yaw, floor, force, current);
         let mut moments = OnlineSums::default();
-        let columns = [
-            a(dof::BODY_LATERAL),
-            a(dof::BODY_YAW),
-            a(dof::BODY_ROLL),
-            truck_lateral[0],
-            truck_lateral[1],
-            truck_yaw[0],
-            truck_yaw[1],
-            floor[0],
-            floor[1],
-            force(0),
-            force(1),
-            force(2),
-            force(3),
-            current(0),
-            current(1),
-            current(2),
-            current(3),
-        ];
-        let one_length =
-            moments.extend(columns, |m, x| if m < moment::DAMPER_CURRENT { x * x } else { x });
+        let one_length = moments.extend(columns, moment_term);
         debug_assert!(one_length.is_ok(), "a record's columns have one length");
         let rows = SummaryRows {
             moments,
