@@ -85,7 +85,8 @@ pub fn bogie_stability(
 ) -> Result<BogieStability, ComfortError> {
     let window = check_record(signal, fs, speed_m_s)?;
     let f0 = f0_hz.unwrap_or_else(|| zero_crossing_frequency(signal, fs));
-    Ok(criterion(signal.iter().copied(), window, fs, f0, bogie_mass_kg))
+    let [outcome] = criteria(signal.iter().map(|&x| [x]), window, fs, f0, bogie_mass_kg);
+    Ok(outcome)
 }
 
 /// The criterion at EN 14363's measuring points, the bogie frame above the leading and the
@@ -115,12 +116,11 @@ pub fn bogie_frame_stability(
         });
     }
     let f0 = f0_hz.unwrap_or_else(|| zero_crossing_frequency(lateral, fs));
-    let point = |side: f64| {
-        let samples =
-            lateral.iter().zip(yaw).map(move |(y, psi)| y + side * half_wheelbase_m * psi);
-        criterion(samples, window, fs, f0, bogie_mass_kg)
-    };
-    let (leading, trailing) = (point(1.0), point(-1.0));
+    let points = lateral
+        .iter()
+        .zip(yaw)
+        .map(|(y, psi)| [y + half_wheelbase_m * psi, y - half_wheelbase_m * psi]);
+    let [leading, trailing] = criteria(points, window, fs, f0, bogie_mass_kg);
     Ok(if leading.worst_ratio >= trailing.worst_ratio { leading } else { trailing })
 }
 
@@ -142,33 +142,41 @@ fn check_record(signal: &[f64], fs: f64, speed_m_s: f64) -> Result<usize, Comfor
     Ok(window)
 }
 
-/// The criterion on checked `samples` (at least `window` of them): band-pass at `f0 ± 2 Hz`
-/// (`f0` clamped to [2.5 Hz, fs/4]), sliding RMS over `window` samples, against the limit.
-fn criterion(
-    samples: impl Iterator<Item = f64>,
+/// The criterion at `P` measuring points on checked `samples` (one value per point and sample,
+/// at least `window` samples): band-pass at `f0 ± 2 Hz` (`f0` clamped to [2.5 Hz, fs/4]),
+/// sliding RMS over `window` samples, against the limit. The points are filtered side by side,
+/// so that their recursions overlap instead of running one after the other.
+fn criteria<const P: usize>(
+    samples: impl Iterator<Item = [f64; P]>,
     window: usize,
     fs: f64,
     f0: f64,
     bogie_mass_kg: f64,
-) -> BogieStability {
+) -> [BogieStability; P] {
     let f0 = f0.clamp(2.5, fs / 4.0);
-    let mut filter = band_pass((f0 - 2.0).max(0.5), f0 + 2.0, fs);
-    let squares: Vec<f64> = samples.map(|x| filter(x).powi(2)).collect();
-    let mut sum: f64 = squares[..window].iter().sum();
+    let mut filters: [_; P] =
+        core::array::from_fn(|_| band_pass((f0 - 2.0).max(0.5), f0 + 2.0, fs));
+    let squares: Vec<[f64; P]> =
+        samples.map(|x| core::array::from_fn(|p| filters[p](x[p]).powi(2))).collect();
+    let mut sum: [f64; P] = core::array::from_fn(|p| squares[..window].iter().map(|s| s[p]).sum());
     let mut worst = sum;
     for i in window..squares.len() {
-        sum += squares[i] - squares[i - window];
-        worst = worst.max(sum);
+        for p in 0..P {
+            sum[p] += squares[i][p] - squares[i - window][p];
+            worst[p] = worst[p].max(sum[p]);
+        }
     }
-    let worst_rms = (worst.max(0.0) / window as f64).sqrt();
     let limit = bogie_limit(bogie_mass_kg);
-    BogieStability {
-        stable: worst_rms < limit,
-        worst_ratio: worst_rms / limit,
-        worst_rms,
-        limit,
-        frequency_hz: f0,
-    }
+    worst.map(|worst| {
+        let worst_rms = (worst.max(0.0) / window as f64).sqrt();
+        BogieStability {
+            stable: worst_rms < limit,
+            worst_ratio: worst_rms / limit,
+            worst_rms,
+            limit,
+            frequency_hz: f0,
+        }
+    })
 }
 
 #[cfg(test)]
