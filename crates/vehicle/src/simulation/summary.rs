@@ -235,22 +235,13 @@ impl SummaryRows {
 }
 
 impl SummaryRows {
-    /// Adds one sample of each signal summarised by its moments: the car-body lateral, yaw, roll
-    /// accelerations, truck lateral and yaw accelerations, floor accelerations, damper forces and
-    /// currents.
+    /// Adds one sample of each signal summarised by its moments, in [`in_moment_order`]: the
+    /// car-body lateral, yaw, roll accelerations, truck lateral and yaw accelerations, floor
+    /// accelerations, damper forces and currents.
     #[inline(always)]
-    fn push_moments(
-        &mut self,
-        body: [f64; 3],
-        truck_lateral: [f64; 2],
-        truck_yaw: [f64; 2],
-        floor: [f64; 2],
-        force: [f64; 4],
-        current: [f64; 4],
-    ) {
-        let values = in_moment_order(body, truck_lateral, truck_yaw, floor, force, current);
+    fn push_moments(&mut self, values: [f64; moment::COUNT]) {
         self.moments.push(core::array::from_fn(|m| moment_term(m, values[m])));
-        self.body_lateral_max = self.body_lateral_max.max(body[0].abs());
+        self.body_lateral_max = self.body_lateral_max.max(values[moment::BODY].abs());
     }
 
     /// Appends one sample of the series kept whole: the truck lateral and yaw accelerations and
@@ -271,14 +262,10 @@ impl RowSink for SummaryRows {
         let a = |i: usize| row[offset::ACCELERATION + i];
         let (truck_lateral, truck_yaw) = (dof::TRUCK_LATERAL.map(a), dof::TRUCK_YAW.map(a));
         let floor = [row[offset::FLOOR], row[offset::FLOOR + 1]];
-        self.push_moments(
-            [a(dof::BODY_LATERAL), a(dof::BODY_YAW), a(dof::BODY_ROLL)],
-            truck_lateral,
-            truck_yaw,
-            floor,
-            core::array::from_fn(|d| row[offset::DAMPER + 5 * d + 2]),
-            core::array::from_fn(|d| row[offset::DAMPER + 5 * d + 3]),
-        );
+        let body = [a(dof::BODY_LATERAL), a(dof::BODY_YAW), a(dof::BODY_ROLL)];
+        let force = core::array::from_fn(|d| row[offset::DAMPER + 5 * d + 2]);
+        let current = core::array::from_fn(|d| row[offset::DAMPER + 5 * d + 3]);
+        self.push_moments(in_moment_order(body, truck_lateral, truck_yaw, floor, force, current));
         self.push_series(truck_lateral, truck_yaw, floor);
     }
 }
