@@ -7,7 +7,9 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use vehicle::contact::ContactModel;
-use vehicle::simulation::{SimulationConfig, Suspension, simulate_on_track, track_for};
+use vehicle::simulation::{
+    SimulationConfig, Suspension, simulate_on_track, summarise_on_track, track_for,
+};
 use vehicle::stability::{LinearDampers, LinearVehicle};
 
 fn creep(c: &mut Criterion) {
@@ -30,10 +32,7 @@ fn creep(c: &mut Criterion) {
         // What `mrtrain compare` (without --records), `rig` and the sweeps run: the summary
         // computed online, no record kept.
         group.bench_function(format!("closed_loop_30s_clipped_nsv{name}_summary_only"), |b| {
-            b.iter(|| {
-                let run = config.validated().unwrap();
-                black_box(run.simulate_streaming(run.build(&track).unwrap(), ()).unwrap().0)
-            })
+            b.iter(|| black_box(summarise_on_track(&config, &track).unwrap()))
         });
     }
     let model = LinearVehicle::new(&SimulationConfig::default(), LinearDampers::Hydraulic).unwrap();

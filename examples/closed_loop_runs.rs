@@ -12,16 +12,8 @@ use std::hint::black_box;
 use std::process::ExitCode;
 use vehicle::contact::ContactModel;
 use vehicle::simulation::{
-    SimulationConfig, SimulationError, Suspension, simulate_on_track, track_for,
+    SimulationConfig, Suspension, simulate_on_track, summarise_on_track, track_for,
 };
-use vehicle::track::Track;
-
-/// One run with the summary computed online and no record kept.
-fn summary_only(config: &SimulationConfig, track: &Track) -> Result<(), SimulationError> {
-    let run = config.validated()?;
-    black_box(run.simulate_streaming(run.build(track)?, ())?);
-    Ok(())
-}
 
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
@@ -67,7 +59,7 @@ fn main() -> ExitCode {
         let run = if keep_record {
             simulate_on_track(black_box(&config), &track).map(|_| ())
         } else {
-            summary_only(black_box(&config), &track)
+            summarise_on_track(black_box(&config), &track).map(|_| ())
         };
         if let Err(e) = run {
             eprintln!("closed_loop_runs: {e}");

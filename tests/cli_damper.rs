@@ -271,11 +271,8 @@ fn a_fitted_file_drops_into_every_command() {
 #[test]
 fn rig_log_holds_the_rows_of_its_csv() {
     let path = dir("rig").join("rig.mcap");
-    let args = ["damper", "rig", "--law", "clipped-nsv", "--freq", "2", "--amp", "0.01"];
-    let output =
-        mrtrain(&[&args[..], &["--cycles", "2", "--mcap", path.to_str().unwrap()]].concat());
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
-    let csv = String::from_utf8(output.stdout).unwrap();
+    let log = ["--cycles", "2", "--mcap", path.to_str().unwrap()];
+    let csv = String::from_utf8(stdout_of(&CLIPPED_NSV_RIG, &log)).unwrap();
     let mut lines = csv.lines();
     let header: Vec<(String, String)> = lines
         .next()
@@ -349,8 +346,12 @@ fn csv_column(csv: &[u8], k: usize) -> Vec<String> {
     text.lines().skip(1).map(|l| l.split(',').nth(k).unwrap().to_string()).collect()
 }
 
-/// The fingerprint of `damper rig --law clipped-nsv --freq 2 --amp 0.01` as it printed before
-/// it had sensor-noise or bias options (commit 9c749a5).
+/// A clipped-NSV rig run whose output was fingerprinted before the rig had sensor-error options.
+const CLIPPED_NSV_RIG: [&str; 8] =
+    ["damper", "rig", "--law", "clipped-nsv", "--freq", "2", "--amp", "0.01"];
+
+/// The fingerprint of [`CLIPPED_NSV_RIG`] as it printed before it had sensor-noise or bias
+/// options (commit 9c749a5).
 const RIG_BEFORE_SENSOR_ERRORS: u64 = 0xc0b4_9ef6_1830_d9e1;
 
 /// FNV-1a (64 bit) of `bytes`: a fingerprint of a whole output.
@@ -366,7 +367,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 /// seed gives the same output twice, and a negative deviation is refused naming its flag.
 #[test]
 fn rig_sensor_noise_changes_the_run_and_no_noise_is_the_run_before_noise() {
-    let args = ["damper", "rig", "--law", "clipped-nsv", "--freq", "2", "--amp", "0.01"];
+    let args = CLIPPED_NSV_RIG;
     let run = |extra: &[&str]| stdout_of(&args, extra);
     let quiet = run(&[]);
     assert_eq!(fnv1a(&quiet), RIG_BEFORE_SENSOR_ERRORS, "the output before noise options");
@@ -394,8 +395,7 @@ fn rig_sensor_noise_changes_the_run_and_no_noise_is_the_run_before_noise() {
 #[test]
 fn rig_sensor_bias_shifts_the_demand_and_zero_bias_is_the_run_before_bias() {
     let zero = ["--bias-displacement", "0", "--bias-force", "0"];
-    let before = ["damper", "rig", "--law", "clipped-nsv", "--freq", "2", "--amp", "0.01"];
-    assert_eq!(fnv1a(&stdout_of(&before, &zero)), RIG_BEFORE_SENSOR_ERRORS);
+    assert_eq!(fnv1a(&stdout_of(&CLIPPED_NSV_RIG, &zero)), RIG_BEFORE_SENSOR_ERRORS);
     let args = ["damper", "rig", "--law", "nsf", "--freq", "2", "--amp", "0.01"];
     let run = |extra: &[&str]| stdout_of(&args, extra);
     let numbers = |csv: &[u8], k: usize| -> Vec<f64> {

@@ -4,7 +4,10 @@
 
 use std::sync::Arc;
 
-use vehicle::simulation::{SimulationConfig, SimulationError, SimulationResult, Summary};
+use vehicle::simulation::{
+    SimulationConfig, SimulationError, SimulationResult, Summary, simulate_on_track_until,
+    summarise_on_track_until,
+};
 use vehicle::track::Track;
 
 /// A run: its configuration and the rails given apart from it, if any.
@@ -46,8 +49,7 @@ impl Run {
         track: &Track,
         stop: &dyn Fn() -> bool,
     ) -> Result<SimulationResult, SimulationError> {
-        let run = self.config.validated()?;
-        run.simulate_until(run.build(track)?, stop)
+        simulate_on_track_until(&self.config, track, stop)
     }
 
     /// [`Run::summarise_until`] on `track`.
@@ -56,8 +58,7 @@ impl Run {
         track: &Track,
         stop: &dyn Fn() -> bool,
     ) -> Result<Summary, SimulationError> {
-        let run = self.config.validated()?;
-        run.simulate_streaming_until(run.build(track)?, (), stop).map(|(summary, ())| summary)
+        summarise_on_track_until(&self.config, track, stop)
     }
 
     /// `simulate(track)` on the given rails, else on the configured track.

@@ -37,7 +37,8 @@ pub use quarter_car::{QuarterCarResult, QuarterCarSimulation, simulate_quarter_c
 pub use record::{Column, Record, RowSink, WIDTH, offset};
 pub use run::{
     SimulationResult, ValidRun, VehicleLoop, simulate, simulate_on_track, simulate_on_track_until,
-    simulate_until, simulate_with_controller, track_for,
+    simulate_until, simulate_with_controller, summarise_on_track, summarise_on_track_until,
+    track_for,
 };
 pub use sensor_bias::{PerDamper, SensorBias};
 pub use summary::{BogieCriterion, FloorComfort, Summary, SummaryRows};

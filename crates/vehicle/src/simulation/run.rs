@@ -298,6 +298,31 @@ pub fn simulate_on_track_until(
     run.simulate_until(run.build(track)?, stop)
 }
 
+/// [`simulate_on_track`] summarised as it runs, keeping no record (what `mrtrain compare` without
+/// records, the rig and the sweeps run): the summary is the record's, bit for bit.
+// `#[inline]` (here and below) compiles the summary-only loop in the calling crate, as before
+// these functions existed: compiled in this crate beside the record-keeping loop, both loops
+// came out about 1.8 M instructions per 30 s run dearer (scripts/callgrind-closed-loop.sh).
+#[inline]
+pub fn summarise_on_track(
+    config: &SimulationConfig,
+    track: &Track,
+) -> Result<Summary, SimulationError> {
+    summarise_on_track_until(config, track, &|| false)
+}
+
+/// [`summarise_on_track`], stopped with [`SimulationError::Interrupted`] as soon as `stop()`
+/// says so (asked every few hundred steps).
+#[inline]
+pub fn summarise_on_track_until(
+    config: &SimulationConfig,
+    track: &Track,
+    stop: &dyn Fn() -> bool,
+) -> Result<Summary, SimulationError> {
+    let run = config.validated()?;
+    run.simulate_streaming_until(run.build(track)?, (), stop).map(|(summary, ())| summary)
+}
+
 /// Runs `config` on `track` with MR dampers commanded by `controller` (see
 /// [`ValidRun::build_with`]).
 pub fn simulate_with_controller<C: DamperController<4>>(

@@ -135,22 +135,22 @@ fn moment_term(m: usize, x: f64) -> f64 {
     if m < moment::DAMPER_CURRENT { x * x } else { x }
 }
 
-/// Where each running sum of [`SummaryRows`] is.
+/// Where each running sum of [`SummaryRows`] is: each group follows the one before it.
 mod moment {
     /// Σ ÿ_c², Σ φ̈_c², Σ θ̈_c².
     pub const BODY: usize = 0;
     /// Σ ÿ_t² of the two trucks.
-    pub const TRUCK_LATERAL: usize = 3;
+    pub const TRUCK_LATERAL: usize = BODY + 3;
     /// Σ φ̈_t² of the two trucks.
-    pub const TRUCK_YAW: usize = 5;
+    pub const TRUCK_YAW: usize = TRUCK_LATERAL + 2;
     /// Σ of the squared floor accelerations.
-    pub const FLOOR: usize = 7;
+    pub const FLOOR: usize = TRUCK_YAW + 2;
     /// Σ of the squared damper forces (ll, lr, tl, tr).
-    pub const DAMPER_FORCE: usize = 9;
+    pub const DAMPER_FORCE: usize = FLOOR + 2;
     /// Σ of the damper currents (ll, lr, tl, tr).
-    pub const DAMPER_CURRENT: usize = 13;
+    pub const DAMPER_CURRENT: usize = DAMPER_FORCE + 4;
     /// How many sums there are.
-    pub const COUNT: usize = 17;
+    pub const COUNT: usize = DAMPER_CURRENT + 4;
 }
 
 impl SummaryRows {

@@ -15,10 +15,9 @@ mod nonlinear;
 mod tests;
 mod vehicle;
 
-pub use critical::critical_speed;
+pub use critical::{Probe, critical_speed, critical_speed_probing};
 pub use jacobian::jacobian;
-pub use modes::{
-    Mode, eigenvalues_least_damped_first, largest_real_part, modes, named_modes, spectral_abscissa,
-};
+pub use modes::{Mode, modes, spectral_abscissa};
+use modes::{eigenvalues_least_damped_first, largest_real_part, named_modes};
 pub use nonlinear::{KinkRun, nonlinear_critical_speed};
 pub use vehicle::{LinearDampers, LinearVehicle, MODE_NAMES, SpeedPoint, Sweep};

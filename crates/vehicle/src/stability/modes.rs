@@ -29,7 +29,7 @@ pub fn modes(a: &DMatrix<f64>, names: &[&'static str]) -> Vec<Mode> {
 
 /// The eigenvalues of `a` with `Im λ ≥ 0` (one of each complex-conjugate pair, and the real
 /// ones), sorted by damping ratio `−Re λ / |λ|`, least damped first (the order of [`modes`]).
-pub fn eigenvalues_least_damped_first(a: &DMatrix<f64>) -> Vec<Complex<f64>> {
+pub(super) fn eigenvalues_least_damped_first(a: &DMatrix<f64>) -> Vec<Complex<f64>> {
     let mut eigenvalues: Vec<Complex<f64>> =
         a.complex_eigenvalues().iter().copied().filter(|l| l.im >= 0.0).collect();
     eigenvalues.sort_by(|x, y| damping_ratio(*x).total_cmp(&damping_ratio(*y)));
@@ -39,7 +39,7 @@ pub fn eigenvalues_least_damped_first(a: &DMatrix<f64>) -> Vec<Complex<f64>> {
 /// The modes of `a` for some of its `eigenvalues` (in their order), named by `names` as in
 /// [`modes`]: one eigenvector (inverse iteration, a complex LU of `a`) per eigenvalue, so a
 /// caller that reports only the least-damped few pays for those few.
-pub fn named_modes(
+pub(super) fn named_modes(
     a: &DMatrix<f64>,
     eigenvalues: &[Complex<f64>],
     names: &[&'static str],
@@ -83,7 +83,7 @@ pub fn spectral_abscissa(a: &DMatrix<f64>) -> f64 {
 }
 
 /// The largest real part of `eigenvalues`, 1/s (−∞ for none).
-pub fn largest_real_part(eigenvalues: &[Complex<f64>]) -> f64 {
+pub(super) fn largest_real_part(eigenvalues: &[Complex<f64>]) -> f64 {
     eigenvalues.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max)
 }
 

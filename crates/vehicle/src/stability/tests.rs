@@ -346,3 +346,31 @@ fn sweep_equals_the_per_speed_modes_and_the_critical_speed_search() {
         assert_eq!(point.root_locus, locus);
     }
 }
+
+/// The probing search asks at the grid speeds by their index, in order up to the first unstable
+/// one, then only strictly between that one and the last stable one: on `Re λ = V − 12.3` over
+/// 0, 1, …, 20 m/s it probes the grid 0…13 and bisects inside (12, 13) to 12.3 within the
+/// tolerance, as the plain search does.
+#[test]
+fn the_probing_search_names_grid_speeds_and_bisects_only_between_them() {
+    let speeds: Vec<f64> = (0..=20).map(f64::from).collect();
+    let mut probes = Vec::new();
+    let found = critical_speed_probing(&speeds, 1e-3, |probe| {
+        probes.push(probe);
+        Ok::<_, ()>(probe.speed() - 12.3)
+    })
+    .unwrap()
+    .unwrap();
+    let grid: Vec<(usize, f64)> = probes
+        .iter()
+        .filter_map(|p| match *p {
+            Probe::Grid(k, v) => Some((k, v)),
+            Probe::Between(_) => None,
+        })
+        .collect();
+    assert_eq!(grid, (0..=13).map(|k| (k, speeds[k])).collect::<Vec<_>>());
+    assert!(probes[14..].iter().all(|p| matches!(*p, Probe::Between(v) if v > 12.0 && v < 13.0)));
+    assert!((found - 12.3).abs() <= 1e-3, "{found}");
+    let plain = critical_speed(&speeds, 1e-3, |v| Ok::<_, ()>(v - 12.3)).unwrap();
+    assert_eq!(plain, Some(found));
+}

@@ -6,8 +6,8 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 use super::{
-    Mode, critical_speed, eigenvalues_least_damped_first, jacobian, largest_real_part, modes,
-    named_modes, spectral_abscissa,
+    Mode, Probe, critical_speed, critical_speed_probing, eigenvalues_least_damped_first, jacobian,
+    largest_real_part, modes, named_modes, spectral_abscissa,
 };
 use crate::contact::WheelsetContact;
 use crate::lateral::{DOFS, LateralState, LateralVehicle, STATE_LEN, SecondaryLateralDampers, dof};
@@ -181,11 +181,9 @@ impl LinearVehicle {
                 root_locus: eigenvalues.iter().map(|l| [l.re, l.im]).collect(),
             });
         }
-        let critical_speed_m_s = critical_speed(speeds, 0.1 / 3.6, |v| {
-            Ok::<_, SimulationError>(match speeds.iter().position(|&s| s == v) {
-                Some(k) => abscissae[k],
-                None => spectral_abscissa(&self.matrix(v)?),
-            })
+        let critical_speed_m_s = critical_speed_probing(speeds, 0.1 / 3.6, |probe| match probe {
+            Probe::Grid(k, _) => Ok::<_, SimulationError>(abscissae[k]),
+            Probe::Between(v) => Ok(spectral_abscissa(&self.matrix(v)?)),
         })?;
         Ok(Sweep { points, critical_speed_m_s })
     }
